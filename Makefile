@@ -1,0 +1,70 @@
+# medaextra: two commands do all set-up on a fresh machine (they create .venv when missing).
+#   make book   execute every notebook and build the HTML book into _build/html
+#   make test   unit tests + nbval over every notebook (fast mode) + headless book build (-n -W)
+SHELL := /bin/bash
+.SHELLFLAGS := -euo pipefail -c
+.DEFAULT_GOAL := help
+
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV   := .venv
+PY     := $(VENV)/bin/python
+JB     := $(VENV)/bin/jupyter-book
+STAMP  := $(VENV)/.medaextra-installed
+export PYTHONHASHSEED := 0
+
+NBVAL_FLAGS := --nbval-lax --nbval-current-env --nbval-cell-timeout=1200 \
+               --nbval-sanitize-with tests/nbval_sanitize.cfg
+TEST_BUILD  := _build/test
+
+.PHONY: help venv book test check unit nbval book-test html-test lab lock refresh-notebooks clean
+
+help:
+	@echo "make book    build the whole book (executes notebooks; cached) -> _build/html/index.html"
+	@echo "make test    everything CI runs: unit tests, nbval (fast), headless book build, HTML checks"
+	@echo "make check   quick edit loop: unit tests and notebook hygiene only"
+	@echo "make lab     open the notebooks in JupyterLab"
+	@echo "make clean   remove build outputs (keeps .venv)"
+
+$(STAMP): requirements.txt pyproject.toml
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps -e .
+	@touch $(STAMP)
+
+venv: $(STAMP)
+
+book: venv
+	$(JB) build . --builder html -n -W --keep-going
+	@echo "book: $(CURDIR)/_build/html/index.html"
+
+test: venv unit nbval book-test html-test
+
+check: venv
+	$(PY) -m pytest -q -x -m "not book_html"
+
+unit: venv
+	$(PY) -m pytest -m "not book_html"
+
+nbval: venv
+	MEDAEXTRA_FAST=1 $(PY) -m pytest $(NBVAL_FLAGS) notebooks
+
+book-test: venv
+	rm -rf $(TEST_BUILD)
+	MEDAEXTRA_FAST=1 $(JB) build . --builder html --path-output $(TEST_BUILD) -n -W --keep-going
+
+html-test: venv
+	MEDAEXTRA_BOOK_HTML=$(TEST_BUILD)/_build/html $(PY) -m pytest -m book_html tests/test_book_html.py
+
+lab: venv
+	$(VENV)/bin/jupyter lab notebooks
+
+# Re-run notebooks (fast mode) and keep only the outputs of NBVAL_CHECK_OUTPUT cells.
+refresh-notebooks: venv
+	$(PY) -m medaextra notebooks refresh notebooks/*.ipynb
+
+# Re-lock requirements.txt from the current environment (after changing pyproject.toml ranges).
+lock: venv
+	$(PY) -m pip freeze --exclude-editable | grep -v '^medaextra' > requirements.txt
+
+clean:
+	rm -rf _build .pytest_cache

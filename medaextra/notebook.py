@@ -1,0 +1,153 @@
+"""Glue between the package and the book's notebooks: fast mode, glued numbers, environment.
+
+Notebooks call these helpers so that they stay short and behave the same in JupyterLab, under
+nbval and in the book build.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import subprocess
+import sys
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+FAST_ENV = "MEDAEXTRA_FAST"
+"""Environment variable that switches notebooks to short runs (tests, CI)."""
+
+_TRUE = {"1", "true", "yes", "on"}
+_FALSE = {"", "0", "false", "no", "off"}
+
+REPORTED_PACKAGES: tuple[str, ...] = (
+    "medaextra", "numpy", "pandas", "matplotlib", "pybullet", "jupyter-book", "sphinx",
+    "myst-nb", "nbval", "pytest", "jupyterlab", "ipykernel",
+)
+
+
+def fast_mode(environ: dict[str, str] | None = None) -> bool:
+    """Whether ``MEDAEXTRA_FAST`` asks for short runs.
+
+    Accepts ``1/true/yes/on`` and ``0/false/no/off`` (any case) or unset.
+
+    Raises
+    ------
+    ValueError
+        For any other value, naming the variable and the value.
+    """
+    env = os.environ if environ is None else environ
+    raw = env.get(FAST_ENV, "")
+    value = raw.strip().lower()
+    if value in _TRUE:
+        return True
+    if value in _FALSE:
+        return False
+    raise ValueError(f"{FAST_ENV}={raw!r} is invalid: use 1/true/yes/on or 0/false/no/off")
+
+
+def rng(seed: int) -> np.random.Generator:
+    """The one way notebooks make randomness: a seeded :class:`numpy.random.Generator`."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed = {seed!r} is invalid: must be a non-negative integer")
+    return np.random.default_rng(int(seed))
+
+
+def glue(name: str, value, fmt: str | None = None):
+    """Store ``value`` under ``name`` for ``{glue:}`` references in the book's prose.
+
+    With ``fmt`` the value is glued as formatted text (``format(value, fmt)``), so prose shows
+    exactly the digits intended. Outside a notebook build (no myst_nb) it only returns the value.
+    """
+    shown = format(value, fmt) if fmt is not None else value
+    try:
+        from myst_nb import glue as _glue
+    except ImportError:  # pragma: no cover - myst_nb ships with the book extra
+        return value
+    _glue(name, shown, display=False)
+    return value
+
+
+def repository_root() -> Path:
+    """The folder that holds this package's source tree (the repository root in a checkout)."""
+    return Path(__file__).resolve().parent.parent
+
+
+def git_commit(root: Path | None = None) -> str:
+    """The checked-out commit (with ``-dirty`` if the tree has changes), or ``"unknown"``."""
+    root = root or repository_root()
+    try:
+        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True,
+                              text=True, check=True, timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
+                               capture_output=True, text=True, check=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return head + ("-dirty" if dirty else "")
+
+
+def environment_report(packages: tuple[str, ...] = REPORTED_PACKAGES) -> pd.DataFrame:
+    """Python, platform, package versions and git commit, one row each (for the appendix)."""
+    rows = [("python", platform.python_version()), ("platform", platform.platform()),
+            ("executable", sys.executable), ("git commit", git_commit())]
+    for pkg in packages:
+        try:
+            rows.append((pkg, version(pkg)))
+        except PackageNotFoundError:
+            rows.append((pkg, "not installed"))
+    return pd.DataFrame(rows, columns=["item", "value"]).set_index("item")
+
+
+CHECK_MARKER = "# NBVAL_CHECK_OUTPUT"
+"""First-line marker of a cell whose output is a committed reference that nbval compares."""
+
+
+def keeps_output(cell: dict) -> bool:
+    """Whether a notebook cell is one whose output is kept as an nbval reference."""
+    source = cell.get("source", "")
+    if isinstance(source, list):
+        source = "".join(source)
+    return cell.get("cell_type") == "code" and CHECK_MARKER in source
+
+
+def strip_outputs(nb: dict) -> dict:
+    """Remove outputs and execution counts from every code cell except reference cells (in place)."""
+    for cell in nb.get("cells", []):
+        if cell.get("cell_type") != "code":
+            continue
+        if not keeps_output(cell):
+            cell["execution_count"] = None
+            cell["outputs"] = []
+        # reference cells keep their execution count: nbval treats a cell without one as unrun
+    nb.get("metadata", {}).pop("widgets", None)
+    return nb
+
+
+def refresh_reference_outputs(path: Path, timeout: int = 1200) -> int:
+    """Execute a notebook in fast mode and keep only the outputs of ``# NBVAL_CHECK_OUTPUT`` cells.
+
+    The notebook file is replaced atomically only after a successful run, so a failing cell leaves
+    it untouched. Returns the number of reference cells written.
+    """
+    import nbformat
+    from nbclient import NotebookClient
+
+    path = Path(path)
+    nb = nbformat.read(path, as_version=4)
+    env_before = os.environ.get(FAST_ENV)
+    os.environ[FAST_ENV] = "1"
+    try:
+        NotebookClient(nb, timeout=timeout, kernel_name="python3",
+                       resources={"metadata": {"path": str(path.parent)}}).execute()
+    finally:
+        if env_before is None:
+            os.environ.pop(FAST_ENV, None)
+        else:
+            os.environ[FAST_ENV] = env_before
+    strip_outputs(nb)
+    tmp = path.with_suffix(".ipynb.tmp")
+    nbformat.write(nb, tmp)
+    tmp.replace(path)
+    return sum(keeps_output(c) for c in nb.cells)

@@ -1,0 +1,52 @@
+import numpy as np
+import pytest
+
+from medaextra import notebook
+
+
+@pytest.mark.parametrize("value, expected", [
+    (None, False), ("", False), ("0", False), ("no", False), ("OFF", False),
+    ("1", True), ("true", True), (" Yes ", True), ("on", True),
+])
+def test_fast_mode_values(value, expected):
+    env = {} if value is None else {"MEDAEXTRA_FAST": value}
+    assert notebook.fast_mode(env) is expected
+
+
+def test_fast_mode_rejects_unknown_value_naming_it():
+    with pytest.raises(ValueError, match=r"MEDAEXTRA_FAST='maybe' is invalid"):
+        notebook.fast_mode({"MEDAEXTRA_FAST": "maybe"})
+
+
+def test_rng_is_seeded_and_validated():
+    a = notebook.rng(3).random(5)
+    b = notebook.rng(3).random(5)
+    assert np.array_equal(a, b)
+    with pytest.raises(ValueError, match="seed = -1 is invalid"):
+        notebook.rng(-1)
+    with pytest.raises(ValueError, match="seed = 1.5 is invalid"):
+        notebook.rng(1.5)
+
+
+def test_glue_returns_value_outside_a_build():
+    assert notebook.glue("x", 1.23456, ".2f") == 1.23456
+
+
+def test_environment_report_lists_versions_and_commit(root):
+    rep = notebook.environment_report()
+    assert rep.loc["numpy", "value"] == np.__version__
+    commit = rep.loc["git commit", "value"]
+    assert commit == "unknown" or len(commit.split("-")[0]) == 40
+
+
+def test_strip_outputs_keeps_only_reference_cells():
+    nb = {"cells": [
+        {"cell_type": "code", "source": "print(1)", "outputs": [{"output_type": "stream"}], "execution_count": 3},
+        {"cell_type": "code", "source": ["# NBVAL_CHECK_OUTPUT\n", "print(2)"],
+         "outputs": [{"output_type": "execute_result", "execution_count": 4}], "execution_count": 4},
+        {"cell_type": "markdown", "source": "text"},
+    ], "metadata": {}}
+    notebook.strip_outputs(nb)
+    assert nb["cells"][0]["outputs"] == [] and nb["cells"][0]["execution_count"] is None
+    assert nb["cells"][1]["outputs"] == [{"output_type": "execute_result", "execution_count": 4}]
+    assert nb["cells"][1]["execution_count"] == 4
