@@ -62,6 +62,42 @@ def _cmd_notebooks_refresh(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_traces_summary(args: argparse.Namespace) -> int:
+    import warnings
+
+    from medaextra.footloops import analyse_recording, summary
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        rows = summary(analyse_recording(args.dir))
+    for w in caught:
+        print(f"warning: {w.message}", file=sys.stderr)
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        print(f"source: {rows[0]['source']}")
+        for r in rows:
+            print(f"{r['leg']}: stride {r['stride_mm']:.1f} mm, lift {r['lift_mm']:.1f} mm, lateral "
+                  f"{r['lateral_excursion_mm']:.1f} mm, swing {r['swing_s']:.2f} s, duty {r['duty_factor']:.3f}")
+    return 0
+
+
+def _cmd_traces_synthesize(args: argparse.Namespace) -> int:
+    from medaextra import synthetic
+
+    seed = synthetic.DEFAULT_SEED if args.seed is None else args.seed
+    args.seed = seed
+    if args.out is None:
+        rows = synthetic.regenerate_shipped(args.seed)
+        for r in rows:
+            print(f"{r['sha256']}  {r['file']}")
+        print("data/MANIFEST.csv updated")
+    else:
+        for name, digest in synthetic.write_synthetic_set(args.out, args.seed).items():
+            print(f"{digest}  {args.out}/{name}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     parser = argparse.ArgumentParser(
@@ -78,6 +114,18 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("env", help="package versions and git commit")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_cmd_env)
+
+    p = sub.add_parser("traces", help="Kiel foot traces: summary of a recording, synthetic stand-in")
+    tr_sub = p.add_subparsers(dest="traces_command", metavar="ACTION", required=True)
+    q = tr_sub.add_parser("summary", help="per right leg: stride, lift, lateral excursion, swing, duty factor")
+    q.add_argument("dir", nargs="?", default=None,
+                   help="folder of Tracker1..6.txt (default: $MEDAEXTRA_KIEL_DIR or the synthetic stand-in)")
+    q.add_argument("--json", action="store_true", help="print a JSON list, one object per right leg")
+    q.set_defaults(func=_cmd_traces_summary)
+    q = tr_sub.add_parser("synthesize", help="regenerate the synthetic stand-in bit-identically")
+    q.add_argument("--out", default=None, help="write here instead of data/kiel/synthetic (manifest untouched)")
+    q.add_argument("--seed", type=int, default=None, help="generator seed (default: the shipped one)")
+    q.set_defaults(func=_cmd_traces_synthesize)
 
     p = sub.add_parser("notebooks", help="maintain the book's notebooks")
     nb_sub = p.add_subparsers(dest="notebooks_command", metavar="ACTION", required=True)

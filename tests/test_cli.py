@@ -37,3 +37,24 @@ def test_console_script_is_installed():
     exe = shutil.which("medaextra") or str(__import__("pathlib").Path(sys.executable).with_name("medaextra"))
     r = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0 and r.stdout.startswith("medaextra ")
+
+
+def test_traces_summary_json():
+    r = run("traces", "summary", "--json")
+    assert r.returncode == 0, r.stderr
+    rows = json.loads(r.stdout)
+    assert [row["leg"] for row in rows] == ["RF", "RM", "RH"]
+    keys = {"leg", "stride_mm", "lift_mm", "lateral_excursion_mm", "swing_s", "duty_factor", "n_frames_used", "source"}
+    for row in rows:
+        assert set(row) == keys and "synthetic" in row["source"]
+    assert abs(rows[1]["duty_factor"] - 0.77) < 0.03
+
+
+def test_traces_summary_bad_input_names_file(tmp_path):
+    from medaextra import synthetic
+    synthetic.write_synthetic_set(tmp_path)
+    (tmp_path / "Tracker2.txt").write_text("x,z\r\n1,2\r\n")
+    r = run("traces", "summary", str(tmp_path), "--json")
+    assert r.returncode == 2 and r.stdout == ""
+    assert r.stderr.strip().count("\n") == 0
+    assert "Tracker2.txt:1: header is 'x,z', expected 'x,y'" in r.stderr
