@@ -40,17 +40,17 @@ book: venv
 test: venv unit nbval book-test html-test
 
 check: venv
-	$(PY) -m pytest -q -x -m "not book_html"
+	MEDAEXTRA_KIEL_DIR= $(PY) -m pytest -q -x -m "not book_html"
 
 unit: venv
-	$(PY) -m pytest -m "not book_html"
+	MEDAEXTRA_KIEL_DIR= $(PY) -m pytest -m "not book_html"
 
 nbval: venv
-	MEDAEXTRA_FAST=1 $(PY) -m pytest $(NBVAL_FLAGS) notebooks
+	MEDAEXTRA_FAST=1 MEDAEXTRA_KIEL_DIR= $(PY) -m pytest $(NBVAL_FLAGS) notebooks
 
 book-test: venv
 	rm -rf $(TEST_BUILD)
-	MEDAEXTRA_FAST=1 $(JB) build . --builder html --path-output $(TEST_BUILD) -n -W --keep-going
+	MEDAEXTRA_FAST=1 MEDAEXTRA_KIEL_DIR= $(JB) build . --builder html --path-output $(TEST_BUILD) -n -W --keep-going
 
 html-test: venv
 	MEDAEXTRA_BOOK_HTML=$(TEST_BUILD)/_build/html $(PY) -m pytest -m book_html tests/test_book_html.py

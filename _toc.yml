@@ -5,6 +5,8 @@ parts:
   - caption: Chapters
     chapters:
       - file: notebooks/00_morphology
+      - file: notebooks/01_kiel_traces
+      - file: notebooks/02_foot_loops_3d
   - caption: Back matter
     chapters:
       - file: book/references
