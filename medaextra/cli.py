@@ -98,6 +98,17 @@ def _cmd_traces_synthesize(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_cpg_period(args: argparse.Namespace) -> int:
+    from medaextra.cpg import period
+
+    steps = period(args.mi)
+    if args.json:
+        print(json.dumps({"mi": args.mi, "period_steps": round(steps, 4)}))
+    else:
+        print(f"{steps:.2f}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     parser = argparse.ArgumentParser(
@@ -126,6 +137,13 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--out", default=None, help="write here instead of data/kiel/synthetic (manifest untouched)")
     q.add_argument("--seed", type=int, default=None, help="generator seed (default: the shipped one)")
     q.set_defaults(func=_cmd_traces_synthesize)
+
+    p = sub.add_parser("cpg", help="the SO(2) central pattern generator")
+    cpg_sub = p.add_subparsers(dest="cpg_command", metavar="ACTION", required=True)
+    q = cpg_sub.add_parser("period", help="period of the free-running limit cycle, in control steps")
+    q.add_argument("--mi", type=float, default=0.1, help="modulatory input MI (default 0.1)")
+    q.add_argument("--json", action="store_true", help="print JSON")
+    q.set_defaults(func=_cmd_cpg_period)
 
     p = sub.add_parser("notebooks", help="maintain the book's notebooks")
     nb_sub = p.add_subparsers(dest="notebooks_command", metavar="ACTION", required=True)

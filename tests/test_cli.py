@@ -58,3 +58,10 @@ def test_traces_summary_bad_input_names_file(tmp_path):
     assert r.returncode == 2 and r.stdout == ""
     assert r.stderr.strip().count("\n") == 0
     assert "Tracker2.txt:1: header is 'x,z', expected 'x,y'" in r.stderr
+
+
+def test_cpg_period_cli():
+    r = run("cpg", "period", "--mi", "0.1")
+    assert r.returncode == 0 and r.stdout.strip() == "44.68"
+    r = run("cpg", "period", "--mi", "0.005")
+    assert r.returncode == 2 and "does not oscillate" in r.stderr and r.stderr.count("\n") == 1

@@ -1,0 +1,130 @@
+"""The SO(2) central pattern generator (thesis Eqs 3.1-3.3), vectorized over legs.
+
+Two recurrent tanh neurons (Pasemann's SO(2) network) per leg:
+
+.. math::
+
+    a_1(t+1) = w_{11} o_1(t) + w_{12} o_2(t) + b + S_1(t), \\qquad
+    a_2(t+1) = w_{22} o_2(t) + w_{21} o_1(t) + b + S_2(t), \\qquad o_i = \\tanh a_i,
+
+with :math:`w_{11} = w_{22} = 1.4`, :math:`w_{12} = 0.18 + MI`, :math:`w_{21} = -0.18 - MI`. The bias
+:math:`b = 0.01` is what the thesis's Table 4.3 calls "α = 0.01" (IMPLEMENTATION_NOTES §3.1, bug 8);
+:math:`S_1, S_2` are the sensory feedback inputs (zero when the CPG runs open loop). One step is one
+control tick. The free-running state turns clockwise in the (o1, o2) plane.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from medaextra.validation import check_finite, check_in_range
+
+MIN_OSCILLATING_MI: float = 0.005
+"""At and below this MI (with b = 0.01) the network settles to a fixed point (§3.1)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class CPGParams:
+    """Weights of one SO(2) oscillator.
+
+    Attributes
+    ----------
+    mi : float
+        Extrinsic modulatory input; sets the frequency (thesis §3.2.1; 0.1 in Table 4.3 and online).
+    w_self : float
+        w11 = w22 (thesis §3.2.1).
+    w_cross : float
+        Base mutual weight: w12 = w_cross + MI, w21 = -(w_cross + MI) (thesis §3.2.1).
+    bias : float
+        Constant input on both neurons (IMPLEMENTATION_NOTES §3.1, the thesis's "α = 0.01").
+    """
+
+    mi: float = 0.1  # thesis Table 4.3; adaptiveSF sets S = MI = 0.1 (§4.1)
+    w_self: float = 1.4  # thesis §3.2.1
+    w_cross: float = 0.18  # thesis §3.2.1
+    bias: float = 0.01  # IMPLEMENTATION_NOTES §3.1 / §4.3 step 4
+
+    def __post_init__(self) -> None:
+        check_in_range("CPGParams", "mi", self.mi, -0.17, 1.0)
+        check_finite("CPGParams", "w_self", self.w_self)
+        check_finite("CPGParams", "w_cross", self.w_cross)
+        check_finite("CPGParams", "bias", self.bias)
+
+    @property
+    def weights(self) -> np.ndarray:
+        """[[w11, w12], [w21, w22]], shape (2, 2)."""
+        c = self.w_cross + self.mi
+        return np.array([[self.w_self, c], [-c, self.w_self]])
+
+
+INITIAL_STATE: tuple[float, float] = (0.0, 0.2)
+"""The offline CPG's initial outputs (o1, o2) (thesis Table 4.3, IMPLEMENTATION_NOTES §3.1)."""
+
+
+def so2_step(o: np.ndarray, params: CPGParams, feedback: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """One CPG step for any number of oscillators.
+
+    Parameters
+    ----------
+    o : array, shape (..., 2)
+        Neuron outputs (o1, o2) at t.
+    params : CPGParams
+    feedback : array, shape (..., 2), optional
+        Sensory inputs (S1, S2) at t; zero if omitted.
+
+    Returns
+    -------
+    o_next, a_next : arrays, shape (..., 2)
+        Outputs and pre-activations at t + 1.
+    """
+    o = np.asarray(o, dtype=float)
+    (w11, w12), (w21, w22) = params.weights
+    # written out element-wise (no BLAS): identical bits whatever the number of oscillators
+    a = np.empty_like(o)
+    a[..., 0] = w11 * o[..., 0] + w12 * o[..., 1] + params.bias
+    a[..., 1] = w22 * o[..., 1] + w21 * o[..., 0] + params.bias
+    if feedback is not None:
+        a = a + feedback
+    return np.tanh(a), a
+
+
+def run(n: int, params: CPGParams | None = None, o0=INITIAL_STATE) -> np.ndarray:
+    """Free-running outputs for ``n`` steps, shape (n + 1, ..., 2), including the initial state."""
+    params = params or CPGParams()
+    o = np.asarray(o0, dtype=float)
+    out = np.empty((n + 1, *o.shape))
+    out[0] = o
+    for t in range(n):
+        o, _ = so2_step(o, params)
+        out[t + 1] = o
+    return out
+
+
+def period(mi: float | None = None, params: CPGParams | None = None, transient: int = 2000,
+           cycles: int = 40) -> float:
+    """Period of the free-running limit cycle, in steps (fractional).
+
+    Measured from upward zero crossings of o1 (linearly interpolated) after a transient, averaged
+    over ``cycles`` cycles.
+
+    Raises
+    ------
+    ValueError
+        If the network does not oscillate at this MI (e.g. MI <= 0.005 with the default bias).
+    """
+    params = params or CPGParams()
+    if mi is not None:
+        params = CPGParams(mi=mi, w_self=params.w_self, w_cross=params.w_cross, bias=params.bias)
+    guess = 2 * np.pi / max(np.arctan2(params.w_cross + params.mi, params.w_self), 1e-3)
+    n = transient + int((cycles + 2) * guess * 1.5) + 10
+    o1 = run(n, params)[transient:, 0]
+    if np.ptp(o1) < 1e-3:
+        raise ValueError(f"CPGParams.mi = {params.mi!r} does not oscillate: the SO(2) network settles to a "
+                         f"fixed point (it needs MI > {MIN_OSCILLATING_MI} with bias {params.bias})")
+    up = np.flatnonzero((o1[:-1] < 0) & (o1[1:] >= 0))
+    if len(up) < 3:
+        raise ValueError(f"CPGParams.mi = {params.mi!r}: fewer than 3 cycles found; increase cycles")
+    frac = up + o1[up] / (o1[up] - o1[up + 1])
+    return float((frac[-1] - frac[0]) / (len(frac) - 1))
