@@ -86,14 +86,12 @@ def _cmd_traces_synthesize(args: argparse.Namespace) -> int:
     from medaextra import synthetic
 
     seed = synthetic.DEFAULT_SEED if args.seed is None else args.seed
-    args.seed = seed
     if args.out is None:
-        rows = synthetic.regenerate_shipped(args.seed)
-        for r in rows:
+        for r in synthetic.regenerate_shipped(seed):
             print(f"{r['sha256']}  {r['file']}")
         print("data/MANIFEST.csv updated")
     else:
-        for name, digest in synthetic.write_synthetic_set(args.out, args.seed).items():
+        for name, digest in synthetic.write_synthetic_set(args.out, seed).items():
             print(f"{digest}  {args.out}/{name}")
     return 0
 

@@ -9,10 +9,9 @@ def test_every_listed_file_exists_with_its_hash():
 
 def test_every_data_file_is_listed(root):
     listed = {r["file"] for r in manifest.read_manifest()}
-    shipped = {p.relative_to(root).as_posix() for p in (root / "data").rglob("*")
-               if p.is_file() and p.name not in {"MANIFEST.csv", "README.md"} or
-               (p.is_file() and p.parent != root / "data" and p.name == "README.md")}
-    assert shipped <= listed
+    top = {root / "data" / "MANIFEST.csv", root / "data" / "README.md"}
+    shipped = {p.relative_to(root).as_posix() for p in (root / "data").rglob("*") if p.is_file() and p not in top}
+    assert shipped and shipped <= listed
 
 
 def test_update_and_verify(tmp_path):
