@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from medaextra.legs import mirror, mirror_points
-from medaextra.traces import CleanTrace, FootTrack, Step, TraceError
+from medaextra.legs import LEGS, mirror, mirror_points
+from medaextra.traces import FootTrack, Step, TraceError, TrackerSet
 from medaextra.validation import check_in_range, invalid
 
 DUTY_FACTORS: dict[str, float] = {  # IMPLEMENTATION_NOTES §1.1, from the source paper's Fig. 2
@@ -203,18 +203,10 @@ def arc_length_stance_fraction(loop: FootLoop, n_control: int = 40) -> float:
 
 def loops_for_all_legs(right_loops: dict[str, FootLoop]) -> dict[str, FootLoop]:
     """Right-leg loops plus their mirrored left partners, keyed in :data:`medaextra.legs.LEGS` order."""
-    from medaextra.legs import LEGS
-
     out = dict(right_loops)
     for leg, loop in right_loops.items():
         out[mirror(leg)] = loop.mirrored()
     return {leg: out[leg] for leg in LEGS if leg in out}
-
-
-def clean_stats(c: CleanTrace) -> dict:
-    """What cleaning removed from one trace, for tables."""
-    return {"file": c.path.name, "leg": c.leg, "view": c.view, "idle_before": c.idle_before,
-            "idle_after": c.idle_after, "tracked_frames": len(c.frames), "jumps_removed": len(c.jump_frames)}
 
 
 @dataclass(frozen=True)
@@ -231,7 +223,7 @@ class Recording:
     thesis_loops : dict leg -> FootLoop (right legs, thesis processing)
     """
 
-    traces: object
+    traces: TrackerSet
     cleaned: dict
     tracks: dict
     steps: dict

@@ -117,6 +117,7 @@ def strip_outputs(nb: dict) -> dict:
     for cell in nb.get("cells", []):
         if cell.get("cell_type") != "code":
             continue
+        cell.get("metadata", {}).pop("execution", None)  # nbclient's timing stamps: churn, not content
         if not keeps_output(cell):
             cell["execution_count"] = None
             cell["outputs"] = []

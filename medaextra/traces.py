@@ -521,3 +521,9 @@ def analyse_step(track: FootTrack, params: StepParams | None = None) -> Step:
         travel_5_95=(float(track.t[i5]), float(track.t[i95])),
         n_swings_found=len(swings),
     )
+
+
+def clean_stats(c: CleanTrace) -> dict:
+    """What cleaning removed from one trace, for tables."""
+    return {"file": c.path.name, "leg": c.leg, "view": c.view, "idle_before": c.idle_before,
+            "idle_after": c.idle_after, "tracked_frames": len(c.frames), "jumps_removed": len(c.jump_frames)}

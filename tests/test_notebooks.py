@@ -41,6 +41,7 @@ def test_only_reference_cells_keep_outputs(path):
     for i, cell in enumerate(load(path)["cells"]):
         if cell["cell_type"] != "code":
             continue
+        assert "execution" not in cell.get("metadata", {}), f"{path.name} cell {i}: execution timing metadata stored"
         if keeps_output(cell):
             assert cell.get("execution_count"), f"{path.name} cell {i}: reference cell must keep its execution count"
             assert cell["outputs"], f"{path.name} cell {i}: NBVAL_CHECK_OUTPUT cell has no reference output"
