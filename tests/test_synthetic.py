@@ -6,7 +6,7 @@ from medaextra import manifest, synthetic, traces
 
 def test_regeneration_is_bit_identical_to_the_shipped_files(tmp_path):
     hashes = synthetic.write_synthetic_set(tmp_path)
-    for name, digest in hashes.items():
+    for name in hashes:
         assert (tmp_path / name).read_bytes() == (synthetic.SYNTHETIC_DIR / name).read_bytes(), name
     listed = {r["file"].rsplit("/", 1)[-1]: r["sha256"] for r in manifest.read_manifest()
               if r["file"].startswith("data/kiel/synthetic/")}
