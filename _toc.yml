@@ -7,6 +7,7 @@ parts:
       - file: notebooks/00_morphology
       - file: notebooks/01_kiel_traces
       - file: notebooks/02_foot_loops_3d
+      - file: notebooks/03_robot_and_joint_trajectories
   - caption: Back matter
     chapters:
       - file: book/references

@@ -107,6 +107,50 @@ def _cmd_cpg_period(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_robot_check(args: argparse.Namespace) -> int:
+    from medaextra.diagnostics import robot_check
+
+    result = robot_check(n_targets=args.targets, bench_ticks=args.ticks)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(f"IK -> pybullet FK max error: {result['ik_fk_max_error_m']:.3g} m over {args.targets} targets per leg")
+        print(f"standing height ({result['mass_model']} masses): {result['standing_height_m']:.4f} m")
+        for name, tau in result["static_torque_nm"].items():
+            print(f"static torque, {name} masses: {tau:.3f} N m (limit {result['torque_limit_nm']:g})")
+        err = ", ".join(f"{k} {v:.1f}" for k, v in result["replay_foot_error_mm"].items())
+        print(f"replay at {result['replay_period_s']} s per cycle, foot RMSE mm: {err}")
+        print(f"closed loop {result['steps_per_s_closed_loop']:.0f} steps/s, bare {result['steps_per_s_bare']:.0f} "
+              f"steps/s, ratio {result['ratio']:.2f}, {result['real_time_factor_closed_loop']:.1f}x real time")
+    return 0
+
+
+def _cmd_robot_urdf(args: argparse.Namespace) -> int:
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from medaextra.urdf import urdf_text
+
+    text = urdf_text(masses=args.masses)
+    if args.out is None:
+        sys.stdout.write(text)
+        return 0
+    out = Path(args.out)
+    if not out.parent.is_dir():
+        raise FileNotFoundError(f"{out.parent}: no such directory")
+    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, out)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+    print(f"{out}: MedaExtra URDF ({args.masses} masses)")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     parser = argparse.ArgumentParser(
@@ -142,6 +186,18 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--mi", type=float, default=0.1, help="modulatory input MI (default 0.1)")
     q.add_argument("--json", action="store_true", help="print JSON")
     q.set_defaults(func=_cmd_cpg_period)
+
+    p = sub.add_parser("robot", help="the simulated robot: checks, URDF")
+    rb_sub = p.add_subparsers(dest="robot_command", metavar="ACTION", required=True)
+    q = rb_sub.add_parser("check", help="IK against pybullet, standing, static torques, replay error, speed")
+    q.add_argument("--json", action="store_true", help="print JSON")
+    q.add_argument("--targets", type=int, default=200, help="random IK targets per leg (default 200)")
+    q.add_argument("--ticks", type=int, default=1000, help="control ticks per benchmark repeat (default 1000)")
+    q.set_defaults(func=_cmd_robot_check)
+    q = rb_sub.add_parser("urdf", help="write the generated URDF")
+    q.add_argument("--masses", default="thesis", help="mass model: thesis (default) or insect")
+    q.add_argument("--out", default=None, help="file to write (default: stdout)")
+    q.set_defaults(func=_cmd_robot_urdf)
 
     p = sub.add_parser("notebooks", help="maintain the book's notebooks")
     nb_sub = p.add_subparsers(dest="notebooks_command", metavar="ACTION", required=True)

@@ -231,3 +231,164 @@ def plot_duty_comparison(metric: dict[str, float], thesis: dict[str, float], ins
     ax.legend(fontsize=8, loc="upper right")
     _source_note(fig, source)
     return fig
+
+
+# ----------------------------------------------------------------------------------------------
+# Robot, joint trajectories, replay (chapter 3)
+# ----------------------------------------------------------------------------------------------
+
+JOINT_LABELS = ("TC", "CTr", "FTi")
+
+
+def _stance_spans(ax, phase: np.ndarray, stance: np.ndarray, colour: str, alpha: float = 0.12) -> None:
+    n = len(phase)
+    edges = np.r_[phase, 1.0]
+    k = 0
+    while k < n:
+        if stance[k]:
+            j = k
+            while j + 1 < n and stance[j + 1]:
+                j += 1
+            ax.axvspan(edges[k], edges[j + 1], color=colour, alpha=alpha, lw=0)
+            k = j + 1
+        else:
+            k += 1
+
+
+def plot_joint_trajectories(trajectories: list, legs: tuple[str, ...] = ("RF", "RM", "RH")) -> Figure:
+    """Thesis Fig 4.3: TC, CTr, FTi angles over one cycle per leg, stance shaded, one line per preset.
+
+    ``trajectories`` are :class:`medaextra.trajectories.JointTrajectory`; the first one's stance is
+    shaded, every preset's stance is drawn as a bar under the angle panels.
+    """
+    styles = ["-", "--", ":"]
+    fig, axes = plt.subplots(4, len(legs), figsize=(3.2 * len(legs), 7.2), sharex=True, constrained_layout=True,
+                             gridspec_kw={"height_ratios": [3, 3, 3, 1]})
+    for c, leg in enumerate(legs):
+        i = LEGS.index(leg)
+        for r in range(3):
+            ax = axes[r, c]
+            for k, tr in enumerate(trajectories):
+                if k == 0:
+                    _stance_spans(ax, tr.phase, tr.stance[:, i], LEG_COLOURS[leg])
+                ph = np.r_[tr.phase, 1.0]
+                ang = np.degrees(np.r_[tr.angles[:, i, r], tr.angles[0, i, r]])
+                ax.plot(ph, ang, styles[k % 3], color=LEG_COLOURS[leg] if k == 0 else "0.3",
+                        label=f"{tr.preset} ({tr.period_s[i]:.2f} s cycle)")
+            if c == 0:
+                ax.set_ylabel(f"{JOINT_LABELS[r]} [deg]")
+            if r == 0:
+                ax.set_title(f"{leg}")
+        bar = axes[3, c]
+        n_tr = len(trajectories)
+        for k, tr in enumerate(trajectories):
+            edges = np.r_[tr.phase, 1.0]
+            spans = [(edges[s], edges[s + 1] - edges[s]) for s in np.flatnonzero(tr.stance[:, i])]
+            bar.broken_barh(spans, (n_tr - 1 - k + 0.15, 0.7), color=LEG_COLOURS[leg] if k == 0 else "0.3")
+        bar.set_ylim(0, n_tr)
+        bar.set_yticks(np.arange(n_tr) + 0.5, [tr.preset for tr in reversed(trajectories)], fontsize=7)
+        bar.set_xlabel("cycle phase" + ("; bars: stance" if c == 0 else ""))
+        bar.set_xlim(0, 1)
+    axes[0, 0].legend(fontsize=7, loc="best")
+    names = " / ".join(f"{tr.preset}" for tr in trajectories)
+    fig.suptitle(f"Joint trajectories ({names}); data: {trajectories[0].source}", fontsize=9)
+    return fig
+
+
+def plot_robot_pictures(images: list[np.ndarray], titles: list[str]) -> Figure:
+    """Rendered pictures side by side (Fig 3.1 counterpart, Fig 5.9 snapshots)."""
+    n = len(images)
+    h, w = images[0].shape[:2]
+    fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.6 * h / w + 0.4), constrained_layout=True, squeeze=False)
+    for ax, img, title in zip(axes[0], images, titles):
+        ax.imshow(img)
+        ax.set_title(title, fontsize=9)
+        ax.axis("off")
+    return fig
+
+
+def plot_replay(replays: list, legs: tuple[str, ...] = ("RF", "RM", "RH")) -> Figure:
+    """Commanded and achieved foot loops (side view, body frame) of open-loop replays on the held robot."""
+    fig, axes = plt.subplots(1, len(legs), figsize=(3.4 * len(legs), 3.2), constrained_layout=True, squeeze=False)
+    for c, leg in enumerate(legs):
+        i = LEGS.index(leg)
+        ax = axes[0, c]
+        tgt = replays[0].target_feet[:, i] * 1e3
+        ax.plot(tgt[:, 0], tgt[:, 2], color="k", lw=2.5, alpha=0.35, label="commanded")
+        for k, rp in enumerate(replays):
+            f = rp.feet[:, i] * 1e3
+            ax.plot(f[:, 0], f[:, 2], lw=1, color=plt.cm.viridis(k / max(1, len(replays) - 1) * 0.85),
+                    label=f"{rp.period_s:.2f} s cycle: RMSE {rp.rmse_mm[i]:.1f} mm")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_title(leg)
+        ax.set_xlabel("x forward [mm]")
+        if c == 0:
+            ax.set_ylabel("z up [mm]")
+        ax.legend(fontsize=6.5, loc="upper left")
+    return fig
+
+
+def plot_torque_margin(standings: list) -> Figure:
+    """Static joint torque per leg and joint while standing, per mass model, against the 30 N m limit."""
+    fig, axes = plt.subplots(1, len(standings), figsize=(4.2 * len(standings), 3.0), constrained_layout=True,
+                             squeeze=False)
+    x = np.arange(6)
+    for ax, st in zip(axes[0], standings):
+        for j in range(3):
+            ax.bar(x + (j - 1) * 0.27, st.torque_nm[:, j], 0.27, label=JOINT_LABELS[j],
+                   color=plt.cm.Greys(0.35 + 0.25 * j))
+        ax.set_xticks(x, LEGS)
+        ax.set_title(f"{st.masses} masses: max {st.max_torque_nm:.3g} N m ({st.max_torque_nm / 30:.1%} of 30)",
+                     fontsize=9)
+        ax.set_ylabel("|torque| [N m]")
+    axes[0, 0].legend(fontsize=7)
+    return fig
+
+
+def plot_servo_step(responses: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]], rate_per_s: float = 50.0,
+                    max_velocity: float = 8.727) -> Figure:
+    """Joint step responses (step size, t, q, qd) against the ideal P servo: ``dq/dt = rate * error``
+    clipped to ``max_velocity``."""
+    fig, axes = plt.subplots(1, 2, figsize=(8.5, 3.0), constrained_layout=True)
+    for k, (step, t, q, qd) in enumerate(responses):
+        colour = plt.cm.viridis(0.15 + 0.6 * k / max(1, len(responses) - 1))
+        tt = np.linspace(0, t[-1], 400)
+        ideal = np.empty_like(tt)
+        x, dtt = 0.0, tt[1] - tt[0]
+        for i in range(len(tt)):  # Euler integration of the ideal clipped P servo (reference curve only)
+            ideal[i] = x
+            x += dtt * np.clip(rate_per_s * (step - x), -max_velocity, max_velocity)
+        axes[0].plot(np.r_[0, t] * 1e3, np.r_[0, q] / step, "o-", ms=3, color=colour, label=f"simulated, step {step:g} rad")
+        axes[0].plot(tt * 1e3, ideal / step, "--", color=colour, lw=1, label="ideal P servo")
+        axes[1].plot(np.r_[0, t] * 1e3, np.r_[0, qd], "o-", ms=3, color=colour, label=f"step {step:g} rad")
+    axes[1].axhline(max_velocity, color="0.5", ls=":", lw=1)
+    axes[1].text(2, max_velocity * 0.93, "velocity limit", fontsize=7, va="top")
+    axes[0].set_ylabel("angle / step")
+    axes[1].set_ylabel("velocity [rad/s]")
+    for ax in axes:
+        ax.set_xlabel("time [ms]")
+        ax.legend(fontsize=7)
+    return fig
+
+
+def plot_thesis_recording(rec, legs: tuple[str, ...] = ("RF", "RM", "RH"), seconds: float = 7.0) -> Figure:
+    """The reconstructed recording (thesis §4.3 / notes §2.2-2.5): foot x and height with the
+    kinematic "force" label, and the detected period."""
+    fig, axes = plt.subplots(len(legs), 1, figsize=(8.5, 1.9 * len(legs)), sharex=True, constrained_layout=True)
+    m = rec.t <= seconds
+    for ax, leg in zip(np.atleast_1d(axes), legs):
+        i = ("RF", "RM", "RH").index(leg)
+        x = rec.reached[m, i, 0] - rec.reached[m, i, 0].min()
+        z = rec.reached[m, i, 2] - rec.reached[m, i, 2].min()
+        ax.fill_between(rec.t[m], 0, 0.16, where=rec.force[m, i], color=LEG_COLOURS[leg], alpha=0.15, lw=0,
+                        label='"force" label = 1')
+        ax.plot(rec.t[m], x, color=LEG_COLOURS[leg], label="foot x - min")
+        ax.plot(rec.t[m], z, color="0.25", ls="--", label="foot z - min")
+        per = rec.period_rows[i] * (rec.t[1] - rec.t[0])
+        ax.axvline(per, color="k", lw=0.8)
+        ax.text(per, 0.155, f" period {rec.period_rows[i]} rows", fontsize=7, va="top")
+        ax.set_ylabel(f"{leg} [m]")
+        ax.set_ylim(-0.005, 0.165)
+    np.atleast_1d(axes)[0].legend(fontsize=7, ncol=3, loc="upper right")
+    np.atleast_1d(axes)[-1].set_xlabel("time [s] (10 ms rows)")
+    return fig

@@ -65,3 +65,26 @@ def test_cpg_period_cli():
     assert r.returncode == 0 and r.stdout.strip() == "44.68"
     r = run("cpg", "period", "--mi", "0.005")
     assert r.returncode == 2 and "does not oscillate" in r.stderr and r.stderr.count("\n") == 1
+
+
+def test_robot_urdf_to_stdout_and_file(tmp_path, capsys):
+    assert cli.main(["robot", "urdf", "--masses", "insect"]) == 0
+    assert capsys.readouterr().out.startswith('<?xml version="1.0"?>')
+    out = tmp_path / "m.urdf"
+    assert cli.main(["robot", "urdf", "--out", str(out)]) == 0
+    assert "medaextra_thesis" in out.read_text()
+    assert cli.main(["robot", "urdf", "--out", str(tmp_path / "missing" / "m.urdf")]) == 2
+    assert "no such directory" in capsys.readouterr().err
+    assert cli.main(["robot", "urdf", "--masses", "granite"]) == 2
+    assert "unknown mass model 'granite'" in capsys.readouterr().err
+
+
+def test_robot_check_json(capsys):
+    assert cli.main(["robot", "check", "--json", "--targets", "20", "--ticks", "100"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    for key in ("ik_fk_max_error_m", "standing_height_m", "static_torque_nm", "replay_foot_error_mm",
+                "steps_per_s_closed_loop", "steps_per_s_bare", "ratio"):
+        assert key in res
+    assert res["ik_fk_max_error_m"] < 1e-6
+    assert set(res["static_torque_nm"]) == {"thesis", "insect"}
+    assert list(res["replay_foot_error_mm"]) == ["RF", "RM", "RH", "LF", "LM", "LH"]

@@ -1,0 +1,113 @@
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from medaextra.kinematics import forward
+from medaextra.sim import SimParams, SimulationFailure, Simulator, rpy_from_quat, start_pose
+
+
+def _rollout(ticks: int = 60) -> np.ndarray:
+    """A short free-mode rollout with moving targets; returns all observations as one array."""
+    with Simulator(SimParams(mode="free")) as sim:
+        base = sim.pose.copy()
+        rows = []
+        for k in range(ticks):
+            obs = sim.step(base + 0.2 * np.sin(2 * np.pi * k / 30.0))
+            rows.append(np.concatenate([obs.q.ravel(), obs.qd.ravel(), obs.tau.ravel(), obs.foot_force,
+                                        obs.base_pos, obs.base_quat, obs.base_vel]))
+    return np.array(rows)
+
+
+def test_same_inputs_give_bit_identical_rollouts():
+    a, b = _rollout(), _rollout()
+    assert a.tobytes() == b.tobytes()
+
+
+def test_bit_identical_across_processes():
+    code = ("import hashlib, sys; sys.path.insert(0, %r); from tests.test_sim import _rollout; "
+            "print(hashlib.sha256(_rollout().tobytes()).hexdigest())")
+    import hashlib
+    from pathlib import Path
+
+    root = str(Path(__file__).resolve().parent.parent)
+    out = subprocess.run([sys.executable, "-c", code % root], capture_output=True, text=True, check=True, cwd=root)
+    assert out.stdout.strip() == hashlib.sha256(_rollout().tobytes()).hexdigest()
+
+
+def test_held_mode_keeps_the_body_still_and_feet_off_the_floor():
+    with Simulator(SimParams(mode="held")) as sim:
+        for _ in range(50):
+            obs = sim.step()
+        assert obs.base_pos[2] == pytest.approx(SimParams().held_height_m)
+        assert not obs.contact.any() and np.all(obs.foot_force == 0)
+        np.testing.assert_allclose(obs.feet_in_body_frame(), forward(obs.q), atol=1e-6)
+        np.testing.assert_allclose(obs.q, start_pose(), atol=2e-3)
+
+
+def test_free_mode_stands_on_six_feet():
+    with Simulator(SimParams(mode="free")) as sim:
+        for _ in range(150):
+            obs = sim.step()
+        assert obs.contact.all()
+        assert obs.foot_force.sum() == pytest.approx(sim.weight_n, rel=0.02)
+        assert 0.12 < obs.base_pos[2] < 0.15
+        assert np.abs(np.degrees(obs.rpy[:2])).max() < 1.0
+        assert obs.t == pytest.approx(1.5)
+
+
+def test_observation_shapes():
+    with Simulator() as sim:
+        obs = sim.step()
+    assert obs.q.shape == obs.qd.shape == obs.tau.shape == obs.foot_pos.shape == (6, 3)
+    assert obs.foot_force.shape == obs.contact.shape == (6,)
+    assert obs.base_quat.shape == (4,) and obs.rpy.shape == (3,)
+
+
+def test_flip_and_sinking_are_reported():
+    with Simulator(SimParams(mode="free")) as sim:
+        sim.set_base_pose([0, 0, 0.3], [1.0, 0.0, 0.0, 0.0])  # upside down
+        with pytest.raises(SimulationFailure, match="flipped"):
+            sim.step()
+        with pytest.raises(SimulationFailure, match="stopped after a failure"):
+            sim.step()
+    with Simulator(SimParams(mode="free", on_failure="flag")) as sim:
+        sim.set_base_pose([0, 0, -0.2])
+        obs = sim.step()
+        assert obs.failure is not None and "through the floor" in obs.failure
+
+
+def test_bad_targets_and_params_are_clear_errors():
+    with Simulator() as sim:
+        with pytest.raises(ValueError, match="targets"):
+            sim.step(np.full((6, 3), np.nan))
+    with pytest.raises(ValueError, match=r"SimParams\.mode = 'flying' is invalid"):
+        SimParams(mode="flying")
+    with pytest.raises(ValueError, match=r"SimParams\.substeps"):
+        SimParams(substeps=0)
+    with pytest.raises(ValueError, match="unknown mass model"):
+        SimParams(masses="granite")
+
+
+def test_servo_respects_the_velocity_limit():
+    with Simulator() as sim:
+        target = sim.pose.copy()
+        target[:, 0] += 0.6
+        speeds = []
+        for _ in range(10):
+            speeds.append(np.abs(sim.step(target).qd[:, 0]).max())
+        assert max(speeds) <= SimParams().actuation.max_velocity_rad_s * 1.01
+        assert max(speeds) > 0.5 * SimParams().actuation.max_velocity_rad_s
+
+
+def test_rpy_of_a_known_rotation():
+    half = np.radians(30) / 2
+    np.testing.assert_allclose(rpy_from_quat([0, 0, np.sin(half), np.cos(half)]), [0, 0, np.radians(30)], atol=1e-12)
+
+
+def test_snapshot_is_an_rgb_picture():
+    with Simulator(SimParams(mode="free")) as sim:
+        img = sim.snapshot(width=64, height=48)
+    assert img.shape == (48, 64, 3) and img.dtype == np.uint8
+    assert img.std() > 5  # not a blank frame
