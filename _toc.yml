@@ -8,6 +8,8 @@ parts:
       - file: notebooks/01_kiel_traces
       - file: notebooks/02_foot_loops_3d
       - file: notebooks/03_robot_and_joint_trajectories
+      - file: notebooks/04_cpg
+      - file: notebooks/05_premotor_network
   - caption: Back matter
     chapters:
       - file: book/references

@@ -143,11 +143,67 @@ def _cmd_robot_urdf(args: argparse.Namespace) -> int:
     try:
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, out)
     except BaseException:
         os.unlink(tmp)
         raise
     print(f"{out}: MedaExtra URDF ({args.masses} masses)")
+    return 0
+
+
+def _cmd_rbf_train(args: argparse.Namespace) -> int:
+    from medaextra import premotor
+    from medaextra.footloops import analyse_recording
+
+    if args.write:
+        if args.out is not None:
+            raise ValueError("--write regenerates data/derived; use --out DIR to write elsewhere, not both")
+        for row in premotor.regenerate_shipped():
+            print(f"{row['sha256']}  {row['file']}", file=sys.stderr)
+    rec = analyse_recording()
+    presets = list(premotor.DERIVED) if args.preset == "both" else [args.preset]
+    result = {}
+    for preset in presets:
+        tr = premotor.preset_training(preset, rec)
+        s = tr.summary()
+        scan = premotor.window_sweep(tr.targets) if preset == "thesis" else None
+        if scan is not None:
+            s["window_scan"] = {"best_window": int(scan.score().argmin()), "best_score": float(scan.score().min()),
+                                "thesis_window": tr.window, "thesis_window_score": float(scan.score()[tr.window]),
+                                "best_window_joints_only": int(scan.score("joints").argmin()),
+                                "wall_s": scan.wall_s}
+        s["source"] = rec.source
+        result[preset] = s
+        if args.out is not None:
+            from pathlib import Path
+
+            net = tr.delta if preset == "thesis" else tr.closed
+            print(f"wrote {premotor.save(net, Path(args.out) / premotor.DERIVED[preset])}", file=sys.stderr)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        for preset, s in result.items():
+            print(f"{preset}: centres {s['centers']}, window {s['window']}, MI {s['mi']}, {s['wall_s']:.2f} s")
+            for leg, outs in s["legs"].items():
+                cells = "  ".join(f"{o} {v['rmse_delta']:.4f}/{v['rmse_closed']:.4f} ({v['epochs']} ep)"
+                                  for o, v in outs.items())
+                print(f"  {leg}: {cells}")
+            if "window_scan" in s:
+                w = s["window_scan"]
+                print(f"  window scan: best {w['best_window']} ({w['best_score']:.3f}) vs the thesis's "
+                      f"{w['thesis_window']} ({w['thesis_window_score']:.3f}); {w['wall_s']:.2f} s")
+    return 0
+
+
+def _cmd_rbf_benchmark(args: argparse.Namespace) -> int:
+    from medaextra import premotor
+    from medaextra.footloops import analyse_recording
+    from medaextra.trajectories import thesis_trajectories
+
+    traj, _ = thesis_trajectories(analyse_recording().thesis_loops)
+    res = premotor.benchmark(traj)
+    print(json.dumps({k: float(f"{v:.4g}") for k, v in res.items()}, indent=2))
     return 0
 
 
@@ -186,6 +242,18 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--mi", type=float, default=0.1, help="modulatory input MI (default 0.1)")
     q.add_argument("--json", action="store_true", help="print JSON")
     q.set_defaults(func=_cmd_cpg_period)
+
+    p = sub.add_parser("rbf", help="the RBF premotor networks: training, benchmark")
+    rbf_sub = p.add_subparsers(dest="rbf_command", metavar="ACTION", required=True)
+    q = rbf_sub.add_parser("train", help="train the presets' networks; RMSE of delta rule and closed form")
+    q.add_argument("--preset", choices=("thesis", "corrected", "both"), default="both")
+    q.add_argument("--json", action="store_true", help="print JSON")
+    q.add_argument("--write", action="store_true",
+                   help="regenerate data/derived/rbf_*.npz from the synthetic stand-in (updates the manifest)")
+    q.add_argument("--out", default=None, help="also save the trained networks (.npz) into this folder")
+    q.set_defaults(func=_cmd_rbf_train)
+    q = rbf_sub.add_parser("benchmark", help="delta rule: per-sample loop vs vectorized vs closed form (JSON)")
+    q.set_defaults(func=_cmd_rbf_benchmark)
 
     p = sub.add_parser("robot", help="the simulated robot: checks, URDF")
     rb_sub = p.add_subparsers(dest="robot_command", metavar="ACTION", required=True)

@@ -59,6 +59,12 @@ class CPGParams:
         return np.array([[self.w_self, c], [-c, self.w_self]])
 
 
+REFERENCE_PERIODS: tuple[tuple[float, float], ...] = (  # IMPLEMENTATION_NOTES §3.1 (steps)
+    (0.01, 229.0), (0.02, 118.0), (0.05, 68.0), (0.08, 51.3), (0.10, 44.68), (0.12, 39.8), (0.15, 34.4),
+    (0.19, 29.4), (0.20, 28.4), (0.25, 24.3), (0.30, 21.4), (0.40, 17.4),
+)
+"""(MI, period in steps) as computed in IMPLEMENTATION_NOTES §3.1; the book plots them beside its own."""
+
 INITIAL_STATE: tuple[float, float] = (0.0, 0.2)
 """The offline CPG's initial outputs (o1, o2) (thesis Table 4.3, IMPLEMENTATION_NOTES §3.1)."""
 

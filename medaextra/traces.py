@@ -197,10 +197,13 @@ def load_trackers(folder: Path | str | None = None,
     if folder is None:
         folder, source = default_kiel_dir()
     else:
-        from medaextra.synthetic import is_synthetic
+        from medaextra.synthetic import SYNTHETIC_DIR, is_synthetic
 
         folder = Path(folder)
-        source = f"synthetic stand-in ({folder})" if is_synthetic(folder) else f"recording in {folder}"
+        if folder.resolve() == SYNTHETIC_DIR.resolve():
+            source = "synthetic stand-in (data/kiel/synthetic)"  # the same label wherever the clone lives
+        else:
+            source = f"synthetic stand-in ({folder})" if is_synthetic(folder) else f"recording in {folder}"
     if not folder.is_dir():
         raise TraceError(f"{folder}: tracker folder not found")
     mapping = dict(KIEL_MAPPING if mapping is None else mapping)

@@ -88,3 +88,19 @@ def test_robot_check_json(capsys):
     assert res["ik_fk_max_error_m"] < 1e-6
     assert set(res["static_torque_nm"]) == {"thesis", "insect"}
     assert list(res["replay_foot_error_mm"]) == ["RF", "RM", "RH", "LF", "LM", "LH"]
+
+
+def test_rbf_train_json(capsys):
+    assert cli.main(["rbf", "train", "--json", "--preset", "thesis"]) == 0
+    res = json.loads(capsys.readouterr().out)["thesis"]
+    assert res["window"] == 8 and res["window_scan"]["thesis_window"] == 8
+    assert 0 <= res["window_scan"]["best_window"] < 60
+    rf = res["legs"]["RF"]
+    assert set(rf) == {"TC", "CTr", "FTi", "contact"}
+    assert rf["TC"]["rmse_closed"] <= rf["TC"]["rmse_delta"] and rf["TC"]["epochs"] >= 1
+    assert res["wall_s"] > 0
+
+
+def test_rbf_train_write_and_out_conflict(capsys, tmp_path):
+    assert cli.main(["rbf", "train", "--write", "--out", str(tmp_path)]) == 2
+    assert "not both" in capsys.readouterr().err

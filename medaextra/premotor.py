@@ -1,0 +1,406 @@
+"""Trained premotor networks of all six legs: training per preset, persistence, shipped defaults.
+
+A :class:`PremotorNetwork` holds, per leg, 40 centres in the CPG plane and the weights of the four
+outputs (:data:`medaextra.rbf.OUTPUTS`). :func:`train` builds one from joint trajectories:
+
+``thesis`` centres
+    40 consecutive CPG states of a 100-step run from (0, 0.2), starting at a window ``s`` (0..59);
+    the original hard-coded ``s = 8`` (bug 7). ``window="best"`` picks the window with the lowest
+    total final delta-rule error over the three legs and four outputs, the sum the notes report.
+``uniform`` centres
+    40 states spread uniformly in time over one full period of the limit cycle at the operating MI,
+    shifted by ``phase_offset`` cycles (bug 6: at MI 0.1 the thesis's 40 consecutive steps cover
+    only 0.895 of a cycle).
+
+Networks are saved as ``.npz`` (written with fixed zip timestamps, so regenerating a file gives the
+same bytes) with their metadata; :func:`regenerate_shipped` rewrites the defaults in
+``data/derived/`` and their manifest rows.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+import tempfile
+import time
+import zipfile
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from medaextra import rbf
+from medaextra.legs import LEGS
+from medaextra.rbf import OUTPUTS, RBFParams
+from medaextra.trajectories import JointTrajectory
+from medaextra.validation import invalid
+
+FORMAT_VERSION: int = 1
+
+
+@dataclass(frozen=True)
+class PremotorNetwork:
+    """RBF premotor networks of the six legs.
+
+    Attributes
+    ----------
+    centers : array, shape (6, N, 2)
+        Kernel centres in the (o1, o2) plane, per leg (LEGS order).
+    weights : array, shape (6, N, 4)
+        Output weights per leg, kernel and output (TC, CTr, FTi rad; contact label).
+    params : RBFParams
+    metadata : dict
+        ``mi``, ``centers`` (method), ``window``, ``phase_offset``, ``method`` (delta/closed),
+        ``preset``, ``training_sha256``, ``source``.
+    """
+
+    centers: np.ndarray
+    weights: np.ndarray
+    params: RBFParams = field(default_factory=RBFParams)
+    metadata: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        c, w = np.asarray(self.centers), np.asarray(self.weights)
+        if c.ndim != 3 or c.shape[0] != 6 or c.shape[2] != 2:
+            raise invalid("PremotorNetwork", "centers", c.shape, "shape (6, N, 2)")
+        if w.shape != (6, c.shape[1], len(OUTPUTS)):
+            raise invalid("PremotorNetwork", "weights", w.shape, f"shape (6, {c.shape[1]}, {len(OUTPUTS)})")
+        if not (np.all(np.isfinite(c)) and np.all(np.isfinite(w))):
+            raise invalid("PremotorNetwork", "weights", "non-finite values", "finite centres and weights")
+
+    def predict(self, o: np.ndarray) -> np.ndarray:
+        """Outputs for CPG states ``o`` of shape (..., 6, 2): shape (..., 6, 4)."""
+        phi = rbf.kernels(np.asarray(o, float)[..., None, :], self.centers, self.params)[..., 0, :]
+        return np.einsum("...ln,lnk->...lk", phi, self.weights)
+
+
+def training_targets(traj: JointTrajectory) -> np.ndarray:
+    """Targets of one cycle: the three joint angles and the stance label, shape (n, 6, 4)."""
+    return np.concatenate([traj.angles, traj.stance[..., None].astype(float)], axis=-1)
+
+
+def _sha256(*arrays: np.ndarray, extra: str = "") -> str:
+    h = hashlib.sha256()
+    for a in arrays:
+        h.update(np.ascontiguousarray(a, dtype=float).tobytes())
+    h.update(extra.encode())
+    return h.hexdigest()
+
+
+@dataclass(frozen=True)
+class Training:
+    """A trained network with both methods' results.
+
+    Attributes
+    ----------
+    delta, closed : PremotorNetwork
+        Delta-rule and closed-form weights on the same centres.
+    delta_result : rbf.DeltaResult (errors shape (epochs, 6, 4))
+    rmse_delta, rmse_closed : array, shape (6, 4)
+    targets : array, shape (N, 6, 4)
+    inputs : array, shape (6, N, 2) (the CPG states paired with the targets)
+    window : int or None
+    window_scores : array, shape (60,) or None (:meth:`WindowScan.score` per window, when chosen)
+    wall_s : float
+    """
+
+    delta: PremotorNetwork
+    closed: PremotorNetwork
+    delta_result: rbf.DeltaResult
+    rmse_delta: np.ndarray
+    rmse_closed: np.ndarray
+    targets: np.ndarray
+    inputs: np.ndarray
+    window: int | None
+    window_scores: np.ndarray | None
+    wall_s: float
+
+    def summary(self) -> dict:
+        """Per leg and output: RMSE of both methods, epochs, convergence; plus window and wall time."""
+        per = {}
+        for i, leg in enumerate(LEGS):
+            per[leg] = {out: {"rmse_delta": float(self.rmse_delta[i, j]), "rmse_closed": float(self.rmse_closed[i, j]),
+                              "epochs": int(self.delta_result.epochs[i, j]),
+                              "converged": bool(self.delta_result.converged[i, j])}
+                        for j, out in enumerate(OUTPUTS)}
+        return {"window": self.window, "wall_s": self.wall_s, "legs": per,
+                **{k: self.delta.metadata[k] for k in ("mi", "centers", "phase_offset", "preset")}}
+
+
+@dataclass(frozen=True)
+class WindowScan:
+    """The delta rule on every candidate window of the thesis's centre placement.
+
+    Attributes
+    ----------
+    final_error : array, shape (60, 6, 4)
+        Largest absolute error of the last epoch, per window, leg and output.
+    epochs : array, shape (60, 6, 4), int
+    converged : array, shape (60, 6, 4), bool
+    wall_s : float
+    """
+
+    final_error: np.ndarray
+    epochs: np.ndarray
+    converged: np.ndarray
+    wall_s: float
+
+    def score(self, outputs: str = "all") -> np.ndarray:
+        """Sum of final errors over the right legs and the outputs (``"all"`` or ``"joints"``), shape (60,).
+
+        The right legs only, as the original trained three networks (the left legs reused them).
+        """
+        k = slice(None) if outputs == "all" else slice(0, 3)
+        return self.final_error[:, :3, k].sum(axis=(1, 2))
+
+
+def window_sweep(targets: np.ndarray, mi: float = 0.1, params: RBFParams | None = None) -> WindowScan:
+    """The thesis's window search: the delta rule on every 40-step window of a 100-step CPG run.
+
+    Parameters
+    ----------
+    targets : array, shape (40, 6, 4)
+    """
+    p = params or RBFParams()
+    t0 = time.perf_counter()
+    win = rbf.thesis_windows(mi, n=p.n_kernels)  # (60, 40, 2)
+    K = rbf.kernels(win, win, p)  # (60, 40, 40)
+    T = targets.reshape(targets.shape[0], -1)  # (40, 24)
+    # left legs usually repeat the right legs' targets: train each distinct column once
+    uniq, inverse = np.unique(T, axis=1, return_inverse=True)
+    inverse = np.ravel(inverse)
+    res = rbf.delta_rule(K, np.broadcast_to(uniq, (len(win),) + uniq.shape), p, history=False)
+    shape = (len(win), 6, len(OUTPUTS))
+    return WindowScan(final_error=res.last_error[..., inverse].reshape(shape),
+                      epochs=res.epochs[..., inverse].reshape(shape),
+                      converged=res.converged[..., inverse].reshape(shape), wall_s=time.perf_counter() - t0)
+
+
+def train(traj: JointTrajectory, centers: str = "thesis", mi: float = 0.1, window="best", phase_offset: float = 0.0,
+          params: RBFParams | None = None, preset: str = "") -> Training:
+    """Train the six legs' networks on one cycle of joint trajectories.
+
+    Parameters
+    ----------
+    traj : JointTrajectory with ``params.n_kernels`` samples
+    centers : ``"thesis"`` (a 40-step window of a 100-step run) or ``"uniform"`` (one full period)
+    mi : float
+        Operating MI of the CPG the centres come from.
+    window : ``"best"`` or int
+        Thesis centres only: the window start (the original used 8).
+    phase_offset : float
+        Uniform centres only: cycles by which the centres are shifted along the limit cycle.
+    """
+    p = params or RBFParams()
+    if traj.n != p.n_kernels:
+        raise invalid("train", "traj", f"{traj.n} samples", f"{p.n_kernels} samples (one per kernel)")
+    if centers not in ("thesis", "uniform"):
+        raise invalid("train", "centers", centers, "'thesis' or 'uniform'")
+    t0 = time.perf_counter()
+    targets = training_targets(traj)  # (40, 6, 4)
+    scores = None
+    if centers == "thesis":
+        wins = rbf.thesis_windows(mi, n=p.n_kernels)
+        if window == "best":
+            scores = window_sweep(targets, mi, p).score()
+            window = int(np.argmin(scores))
+        elif not isinstance(window, (int, np.integer)) or not 0 <= int(window) < len(wins):
+            raise invalid("train", "window", window, f"'best' or an integer in [0, {len(wins) - 1}]")
+        window = int(window)
+        c = wins[window]
+    else:
+        if window != "best":
+            raise invalid("train", "window", window, "'best' (windows belong to the thesis centres)")
+        window = None
+        c = rbf.uniform_centers(mi, p.n_kernels, phase_offset)
+    K = rbf.kernels(c, c, p)  # (40, 40), shared by all legs
+    T = np.moveaxis(targets, 0, 1)  # (6, 40, 4)
+    Kb = np.broadcast_to(K, (6,) + K.shape)
+    res = rbf.delta_rule(Kb, T, p)
+    w_closed = rbf.closed_form(Kb, T, p)
+    wall = time.perf_counter() - t0
+    centers6 = np.broadcast_to(c, (6,) + c.shape).copy()
+    meta = {"mi": mi, "centers": centers, "window": window, "phase_offset": phase_offset if centers == "uniform" else None,
+            "preset": preset or traj.preset, "trajectories": traj.preset, "source": traj.source,
+            "training_sha256": _sha256(c, targets, extra=json.dumps(asdict(p), sort_keys=True))}
+    return Training(
+        delta=PremotorNetwork(centers6, res.weights, p, {**meta, "method": "delta"}),
+        closed=PremotorNetwork(centers6, w_closed, p, {**meta, "method": "closed"}),
+        delta_result=res, rmse_delta=rbf.rmse(Kb, res.weights, T), rmse_closed=rbf.rmse(Kb, w_closed, T),
+        targets=targets, inputs=centers6, window=window, window_scores=scores, wall_s=wall,
+    )
+
+
+# ----------------------------------------------------------------------------------------------
+# Persistence
+# ----------------------------------------------------------------------------------------------
+
+_KEYS = ("centers", "weights", "params", "metadata")
+_FIXED_TIME = (1980, 1, 1, 0, 0, 0)
+
+
+def _npy_bytes(a: np.ndarray) -> bytes:
+    buf = io.BytesIO()
+    np.lib.format.write_array(buf, np.ascontiguousarray(a), allow_pickle=False)
+    return buf.getvalue()
+
+
+def save(net: PremotorNetwork, path: Path | str) -> Path:
+    """Write ``net`` as ``.npz`` atomically (a temporary file renamed into place), byte-reproducibly."""
+    path = Path(path)
+    if path.suffix != ".npz":
+        raise invalid("save", "path", str(path), "a file name ending in .npz")
+    if not path.parent.is_dir():
+        raise FileNotFoundError(f"{path.parent}: no such directory")
+    text = {"params": json.dumps(asdict(net.params), sort_keys=True),
+            "metadata": json.dumps({"format_version": FORMAT_VERSION, **net.metadata}, sort_keys=True)}
+    entries = {"centers": np.asarray(net.centers, float), "weights": np.asarray(net.weights, float),
+               **{k: np.frombuffer(v.encode(), dtype=np.uint8) for k, v in text.items()}}
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+            for key in _KEYS:
+                info = zipfile.ZipInfo(f"{key}.npy", date_time=_FIXED_TIME)
+                info.compress_type = zipfile.ZIP_DEFLATED
+                info.external_attr = 0o644 << 16
+                zf.writestr(info, _npy_bytes(entries[key]))
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def load(path: Path | str) -> PremotorNetwork:
+    """Read a network written by :func:`save`; errors name the file and the problem."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no such file")
+    if not zipfile.is_zipfile(path):
+        raise ValueError(f"{path}: not a readable premotor network file (not an .npz archive)")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            missing = [k for k in _KEYS if k not in z.files]
+            if missing:
+                raise ValueError(f"{path}: not a premotor network file (missing {', '.join(missing)})")
+            centers, weights = z["centers"], z["weights"]
+            params = json.loads(z["params"].tobytes().decode())
+            meta = json.loads(z["metadata"].tobytes().decode())
+    except (zipfile.BadZipFile, OSError, json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: not a readable premotor network file ({exc})") from None
+    if meta.get("format_version") != FORMAT_VERSION:
+        raise ValueError(f"{path}: format_version {meta.get('format_version')!r}, expected {FORMAT_VERSION}")
+    meta.pop("format_version")
+    try:
+        return PremotorNetwork(centers, weights, RBFParams(**params), meta)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{path}: {exc}") from None
+
+
+# ----------------------------------------------------------------------------------------------
+# Shipped defaults (data/derived)
+# ----------------------------------------------------------------------------------------------
+
+DERIVED: dict[str, str] = {
+    "thesis": "rbf_thesis.npz",
+    "corrected": "rbf_corrected.npz",
+}
+"""Default networks per preset, in ``data/derived/``."""
+
+
+def preset_training(preset: str, recording=None) -> Training:
+    """Train a preset's default network from the Kiel recording (default: the configured folder).
+
+    ``thesis``: thesis trajectories, thesis centres at the original's window 8, delta-rule weights
+    (as the original). ``corrected``: metric trajectories, uniform centres over one period at MI 0.1,
+    closed-form weights.
+    """
+    from medaextra.footloops import analyse_recording
+    from medaextra.trajectories import metric_trajectories, thesis_trajectories
+
+    rec = recording or analyse_recording()
+    if preset == "thesis":
+        traj, _ = thesis_trajectories(rec.thesis_loops)
+        return train(traj, centers="thesis", window=rbf.THESIS_WINDOW, preset="thesis")
+    if preset == "corrected":
+        return train(metric_trajectories(rec.loops), centers="uniform", preset="corrected")
+    raise invalid("preset_training", "preset", preset, f"one of {sorted(DERIVED)}")
+
+
+def shipped_network(preset: str) -> PremotorNetwork:
+    """The default trained network of a preset, from ``data/derived/``."""
+    from medaextra.manifest import DATA_DIR
+
+    if preset not in DERIVED:
+        raise invalid("shipped_network", "preset", preset, f"one of {sorted(DERIVED)}")
+    return load(DATA_DIR / "derived" / DERIVED[preset])
+
+
+def regenerate_shipped(out_dir: Path | None = None) -> list[dict[str, str]]:
+    """Retrain the default networks on the shipped synthetic recording and rewrite them; update the
+    manifest when writing to ``data/derived``. (Train on other recordings with :func:`preset_training`
+    and :func:`save`, or ``medaextra rbf train --out DIR`` with ``MEDAEXTRA_KIEL_DIR`` set.)"""
+    from medaextra.footloops import analyse_recording
+    from medaextra.manifest import DATA_DIR, sha256, update_manifest
+
+    from medaextra.synthetic import SYNTHETIC_DIR
+
+    target = Path(out_dir) if out_dir is not None else DATA_DIR / "derived"
+    target.mkdir(parents=True, exist_ok=True)
+    rec = analyse_recording(SYNTHETIC_DIR)  # the shipped files always derive from the shipped stand-in
+    rows = []
+    for preset, name in DERIVED.items():
+        tr = preset_training(preset, rec)
+        net = tr.delta if preset == "thesis" else tr.closed
+        path = save(net, target / name)
+        rows.append({"file": f"data/derived/{name}",
+                     "origin": f"medaextra.premotor.preset_training('{preset}') on {rec.source}",
+                     "units": "centers: CPG outputs (o1, o2); weights: rad per kernel (TC, CTr, FTi), label (contact)",
+                     "sha256": sha256(path), "regenerate": "python -m medaextra rbf train --write"})
+    if out_dir is None:
+        update_manifest(rows)
+    return rows
+
+
+def benchmark(traj: JointTrajectory, params: RBFParams | None = None, repeats: int = 3) -> dict:
+    """Side-by-side timings of the trainers on the same work: the thesis window 8 centres and the
+    12 output columns of the right legs (3 legs x 4 outputs; the left legs reuse them).
+
+    * ``loop_s``: the per-sample Python loop (:func:`medaextra.rbf.delta_rule_loop`), column by
+      column, each to its own stop (run once);
+    * ``vectorized_s``: the vectorized delta rule on the same 12 columns at once;
+    * ``closed_form_s``: the closed form on the same columns;
+    * ``window_sweep_s``: the thesis's whole sweep (60 windows x 3 legs x 4 outputs).
+
+    Vectorized and closed form: best of ``repeats``. Ratios: loop / vectorized, vectorized / closed form.
+    """
+    p = params or RBFParams()
+    c = rbf.thesis_windows(0.1, n=p.n_kernels)[rbf.THESIS_WINDOW]
+    K = rbf.kernels(c, c, p)
+    T = np.moveaxis(training_targets(traj), 0, 1)[:3]  # (3, 40, 4)
+
+    def best(fn, n):
+        out = np.inf
+        for _ in range(n):
+            t0 = time.perf_counter()
+            fn()
+            out = min(out, time.perf_counter() - t0)
+        return out
+
+    t0 = time.perf_counter()
+    loop_w = np.stack([np.stack([rbf.delta_rule_loop(K, T[i, :, j], p)[0] for j in range(T.shape[2])], axis=-1)
+                       for i in range(3)])
+    t_loop = time.perf_counter() - t0
+    Kb = np.broadcast_to(K, (3,) + K.shape)
+    vec = rbf.delta_rule(Kb, T, p)
+    t_vec = best(lambda: rbf.delta_rule(Kb, T, p), repeats)
+    t_cf = best(lambda: rbf.closed_form(Kb, T, p), repeats)
+    sweep = window_sweep(training_targets(traj), 0.1, p)
+    return {"loop_s": t_loop, "vectorized_s": t_vec, "closed_form_s": t_cf, "window_sweep_s": sweep.wall_s,
+            "ratio_loop_over_vectorized": t_loop / t_vec, "ratio_vectorized_over_closed_form": t_vec / t_cf,
+            "max_weight_difference_loop_vs_vectorized": float(np.abs(loop_w - vec.weights).max())}

@@ -1,0 +1,92 @@
+import numpy as np
+import pytest
+
+from medaextra import premotor as PM
+from medaextra.footloops import analyse_recording
+from medaextra.manifest import DATA_DIR
+from medaextra.trajectories import metric_trajectories, thesis_trajectories
+
+
+@pytest.fixture(scope="module")
+def recording():
+    return analyse_recording()
+
+
+@pytest.fixture(scope="module")
+def thesis_training(recording):
+    return PM.preset_training("thesis", recording)
+
+
+def test_thesis_preset_uses_window_8_and_both_methods_fit(thesis_training):
+    tr = thesis_training
+    assert tr.window == 8 and tr.delta.metadata["centers"] == "thesis"
+    assert np.all(tr.rmse_closed <= tr.rmse_delta + 1e-12)
+    assert tr.rmse_delta[:, :3].max() < 0.01  # joints within 0.01 rad RMS
+    out = tr.delta.predict(tr.inputs[:, 5])  # the sixth training sample of every leg
+    np.testing.assert_allclose(out, tr.targets[5], atol=0.05)
+
+
+def test_best_window_is_the_computed_minimum(recording):
+    traj, _ = thesis_trajectories(recording.thesis_loops)
+    scan = PM.window_sweep(PM.training_targets(traj))
+    tr = PM.train(traj, window="best")
+    assert tr.window == int(np.argmin(scan.score()))
+    np.testing.assert_allclose(tr.window_scores, scan.score())
+    assert scan.score().shape == (60,) and scan.score("joints").shape == (60,)
+
+
+def test_corrected_preset_centres_span_one_period(recording):
+    tr = PM.preset_training("corrected", recording)
+    assert tr.window is None and tr.delta.metadata["centers"] == "uniform"
+    assert np.all(tr.rmse_closed <= tr.rmse_delta + 1e-12)
+    with pytest.raises(ValueError, match="windows belong to the thesis centres"):
+        PM.train(metric_trajectories(recording.loops), centers="uniform", window=3)
+
+
+def test_predict_is_vectorized_over_ticks(thesis_training):
+    net = thesis_training.closed
+    o = np.tile(thesis_training.inputs[:, :3].transpose(1, 0, 2), (2, 1, 1, 1))  # (2, 3, 6, 2)
+    out = net.predict(o)
+    assert out.shape == (2, 3, 6, 4)
+    np.testing.assert_allclose(out[1, 2], net.predict(thesis_training.inputs[:, 2]))
+
+
+def test_save_load_round_trip(tmp_path, thesis_training):
+    net = thesis_training.delta
+    path = PM.save(net, tmp_path / "n.npz")
+    back = PM.load(path)
+    np.testing.assert_array_equal(back.weights, net.weights)
+    np.testing.assert_array_equal(back.centers, net.centers)
+    assert back.params == net.params and back.metadata == net.metadata
+    assert [p.name for p in tmp_path.iterdir()] == ["n.npz"]  # no temporary left behind
+    again = PM.save(net, tmp_path / "m.npz")
+    assert again.read_bytes() == path.read_bytes()  # byte-reproducible
+
+
+def test_bad_files_are_named(tmp_path, thesis_training):
+    with pytest.raises(FileNotFoundError, match="no such file"):
+        PM.load(tmp_path / "absent.npz")
+    junk = tmp_path / "junk.npz"
+    junk.write_bytes(b"not a zip")
+    with pytest.raises(ValueError, match="junk.npz: not a readable premotor network file"):
+        PM.load(junk)
+    np.savez(tmp_path / "other.npz", a=np.zeros(3))
+    with pytest.raises(ValueError, match="other.npz: not a premotor network file .missing centers"):
+        PM.load(tmp_path / "other.npz")
+    with pytest.raises(ValueError, match="ending in .npz"):
+        PM.save(thesis_training.delta, tmp_path / "n.bin")
+    with pytest.raises(ValueError, match=r"PremotorNetwork\.weights"):
+        PM.PremotorNetwork(np.zeros((6, 40, 2)), np.zeros((6, 39, 4)))
+
+
+def test_shipped_networks_regenerate(tmp_path):
+    PM.regenerate_shipped(tmp_path / "a")
+    PM.regenerate_shipped(tmp_path / "b")
+    for name in PM.DERIVED.values():
+        a, b = (tmp_path / "a" / name).read_bytes(), (tmp_path / "b" / name).read_bytes()
+        assert a == b  # bit-identical
+        shipped = PM.load(DATA_DIR / "derived" / name)
+        fresh = PM.load(tmp_path / "a" / name)
+        np.testing.assert_allclose(fresh.weights, shipped.weights, rtol=1e-9, atol=1e-12)
+        assert fresh.metadata == shipped.metadata
+    assert PM.shipped_network("thesis").metadata["window"] == 8
