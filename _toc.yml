@@ -10,6 +10,7 @@ parts:
       - file: notebooks/03_robot_and_joint_trajectories
       - file: notebooks/04_cpg
       - file: notebooks/05_premotor_network
+      - file: notebooks/06_mi_sweep
   - caption: Back matter
     chapters:
       - file: book/references

@@ -126,28 +126,18 @@ def _cmd_robot_check(args: argparse.Namespace) -> int:
 
 
 def _cmd_robot_urdf(args: argparse.Namespace) -> int:
-    import os
-    import tempfile
     from pathlib import Path
 
+    from medaextra.files import atomic_target
     from medaextra.urdf import urdf_text
 
     text = urdf_text(masses=args.masses)
     if args.out is None:
         sys.stdout.write(text)
         return 0
+    with atomic_target(args.out) as tmp:
+        tmp.write_text(text)
     out = Path(args.out)
-    if not out.parent.is_dir():
-        raise FileNotFoundError(f"{out.parent}: no such directory")
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, out)
-    except BaseException:
-        os.unlink(tmp)
-        raise
     print(f"{out}: MedaExtra URDF ({args.masses} masses)")
     return 0
 
@@ -207,6 +197,27 @@ def _cmd_rbf_benchmark(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_mi_sweep(args: argparse.Namespace) -> int:
+    from medaextra.experiments import THESIS_MI_VALUES, SweepParams, mi_sweep
+
+    mis = tuple(args.mi) if args.mi else THESIS_MI_VALUES
+    params = SweepParams(preset=args.preset, mi_values=mis, seconds=args.seconds,
+                         settle_s=min(2.0, args.seconds / 2))
+    sweep = mi_sweep(params, seed=args.seed)
+    if args.csv:
+        sweep.to_csv(args.csv)
+        print(f"wrote {args.csv} ({len(sweep.runs)} MI values)", file=sys.stderr)
+    rows = sweep.summary()
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        print(f"preset {args.preset}: {args.seconds:g} s per MI, wall {sweep.wall_s:.1f} s")
+        for r in rows:
+            print(f"  MI {r['mi']:.2f}  {r['leg']}  tracking RMSE {r['rmse_mm']:6.1f} mm  "
+                  f"(commanded {r['command_rmse_mm']:5.1f} mm)  period {r['period_s']:.3f} s")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     parser = argparse.ArgumentParser(
@@ -254,6 +265,15 @@ def build_parser() -> argparse.ArgumentParser:
     q.set_defaults(func=_cmd_rbf_train)
     q = rbf_sub.add_parser("benchmark", help="delta rule: per-sample loop vs vectorized vs closed form (JSON)")
     q.set_defaults(func=_cmd_rbf_benchmark)
+
+    p = sub.add_parser("mi-sweep", help="the held robot driven at several MI values (thesis Figs 5.3-5.5)")
+    p.add_argument("--preset", choices=("thesis", "corrected"), default="thesis")
+    p.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per MI (default 10)")
+    p.add_argument("--mi", type=float, nargs="+", default=None, help="MI values (default 0.05 .. 0.30 by 0.05)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the corrected preset's initial CPG phases")
+    p.add_argument("--json", action="store_true", help="print a JSON list of {mi, leg, rmse_mm, period_s}")
+    p.add_argument("--csv", default=None, help="also write the per-tick records to this CSV file")
+    p.set_defaults(func=_cmd_mi_sweep)
 
     p = sub.add_parser("robot", help="the simulated robot: checks, URDF")
     rb_sub = p.add_subparsers(dest="robot_command", metavar="ACTION", required=True)

@@ -22,8 +22,6 @@ from __future__ import annotations
 import hashlib
 import io
 import json
-import os
-import tempfile
 import time
 import zipfile
 from dataclasses import asdict, dataclass, field
@@ -32,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from medaextra import rbf
+from medaextra.files import atomic_target
 from medaextra.legs import LEGS
 from medaextra.rbf import OUTPUTS, RBFParams
 from medaextra.trajectories import JointTrajectory
@@ -252,27 +251,16 @@ def save(net: PremotorNetwork, path: Path | str) -> Path:
     path = Path(path)
     if path.suffix != ".npz":
         raise invalid("save", "path", str(path), "a file name ending in .npz")
-    if not path.parent.is_dir():
-        raise FileNotFoundError(f"{path.parent}: no such directory")
     text = {"params": json.dumps(asdict(net.params), sort_keys=True),
             "metadata": json.dumps({"format_version": FORMAT_VERSION, **net.metadata}, sort_keys=True)}
     entries = {"centers": np.asarray(net.centers, float), "weights": np.asarray(net.weights, float),
                **{k: np.frombuffer(v.encode(), dtype=np.uint8) for k, v in text.items()}}
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as zf:
-            for key in _KEYS:
-                info = zipfile.ZipInfo(f"{key}.npy", date_time=_FIXED_TIME)
-                info.compress_type = zipfile.ZIP_DEFLATED
-                info.external_attr = 0o644 << 16
-                zf.writestr(info, _npy_bytes(entries[key]))
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_target(path) as tmp, zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+        for key in _KEYS:
+            info = zipfile.ZipInfo(f"{key}.npy", date_time=_FIXED_TIME)
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.external_attr = 0o644 << 16
+            zf.writestr(info, _npy_bytes(entries[key]))
     return path
 
 

@@ -88,6 +88,10 @@ class JointTrajectory:
         ph = np.asarray(phase, float)
         return self._interp(self.angles, np.broadcast_to(ph[..., None], ph.shape + (6,)))
 
+    def feet_at_leg_phases(self, phases: np.ndarray) -> np.ndarray:
+        """Foot targets with each leg at its own phase: ``phases`` shape (..., 6) -> (..., 6, 3), m."""
+        return self._interp(self.feet, phases)
+
     def feet_at_phase(self, phase: np.ndarray) -> np.ndarray:
         """Foot targets with all legs at ``phase``, shape (len(phase), 6, 3), m."""
         ph = np.asarray(phase, float)

@@ -104,3 +104,14 @@ def test_rbf_train_json(capsys):
 def test_rbf_train_write_and_out_conflict(capsys, tmp_path):
     assert cli.main(["rbf", "train", "--write", "--out", str(tmp_path)]) == 2
     assert "not both" in capsys.readouterr().err
+
+
+def test_mi_sweep_json_and_csv(capsys, tmp_path):
+    out = tmp_path / "sweep.csv"
+    assert cli.main(["mi-sweep", "--json", "--seconds", "1", "--mi", "0.1", "0.2", "--csv", str(out)]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [(r["mi"], r["leg"]) for r in rows[:2]] == [(0.1, "RF"), (0.1, "RM")] and len(rows) == 12
+    assert all(r["rmse_mm"] > 0 and r["period_s"] > 0 for r in rows)
+    assert out.is_file()
+    assert cli.main(["mi-sweep", "--mi", "0.004"]) == 2
+    assert "MI > 0.005" in capsys.readouterr().err

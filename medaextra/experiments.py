@@ -1,0 +1,264 @@
+"""Experiments the book runs, as plain functions of parameter objects and a seed.
+
+:func:`mi_sweep` - the thesis's MI experiment (§4.3.1, §5.1.1): the robot held in the air, each leg
+driven open loop by its CPG through its premotor network, at several MI values.
+
+Phase matching. The tracking error compares the foot with the target loop *at the phase the network
+associates with the CPG's current state*: the CPG angle is located between the angles of the
+network's centres, and centre ``k`` stands for target sample ``k`` (phase ``k / N``). A time-based
+comparison would instead charge every network for the period change itself (a network that plays
+its loop perfectly but faster would look wrong); the angle-based phase asks whether the foot is
+where the network means it to be.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import pandas as pd
+
+from medaextra.cpg import MIN_OSCILLATING_MI, CPGParams, so2_step
+from medaextra.kinematics import forward
+from medaextra.legs import LEGS
+from medaextra.morphology import RobotGeometry
+from medaextra.premotor import PremotorNetwork, Training, train
+from medaextra.sim import SimParams, Simulator
+from medaextra.trajectories import JointTrajectory
+from medaextra.validation import invalid
+
+THESIS_MI_VALUES: tuple[float, ...] = (0.05, 0.10, 0.15, 0.20, 0.25, 0.30)  # §4.3.1: 0.05 .. 0.3 by 0.05
+PRESETS: tuple[str, ...] = ("thesis", "corrected")
+
+ORIGINAL_SWEEP_PERIODS_S: dict[float, float] = {  # IMPLEMENTATION_NOTES §3.4 (the _old MI runs)
+    0.10: 0.505, 0.15: 0.558, 0.20: 0.320, 0.25: 0.555, 0.30: 0.238,
+}
+"""CPG periods measured in the original's MI sweep, s: contaminated by its asynchronous 30 Hz controller."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class SweepParams:
+    """The MI experiment.
+
+    Attributes
+    ----------
+    preset : ``"thesis"`` or ``"corrected"``
+        ``thesis``: thesis trajectories, centres on window 8 of the training MI's run, delta-rule
+        weights, kept for every MI, CPGs started at (0, 0) as online (bug 5). ``corrected``: metric
+        trajectories, centres re-placed uniformly over one period of each MI and the closed form
+        retrained there, CPGs started on their limit cycle at a phase drawn from the seed.
+    mi_values : tuple of float
+    seconds : float
+        Simulated time per MI (§4.3.1: 10 s).
+    settle_s : float
+        Initial time left out of the error statistics (start-up from the initial CPG state).
+    training_mi : float
+        MI the networks were trained at (§3.1: 0.1).
+    replace_centers : bool or None
+        Re-place (and retrain) the centres at each MI; default by preset (thesis False, corrected True).
+    sim : SimParams
+        Physics; the mode is forced to ``held``.
+    """
+
+    preset: str = "thesis"
+    mi_values: tuple[float, ...] = THESIS_MI_VALUES
+    seconds: float = 10.0  # §4.3.1
+    settle_s: float = 2.0
+    training_mi: float = 0.1  # §3.1
+    replace_centers: bool | None = None
+    sim: SimParams = field(default_factory=SimParams)
+
+    def __post_init__(self) -> None:
+        owner = "SweepParams"
+        if self.preset not in PRESETS:
+            raise invalid(owner, "preset", self.preset, f"one of {PRESETS}")
+        if not self.mi_values:
+            raise invalid(owner, "mi_values", self.mi_values, "at least one MI")
+        for mi in (*self.mi_values, self.training_mi):
+            if not np.isfinite(mi) or mi <= MIN_OSCILLATING_MI:
+                raise invalid(owner, "mi_values" if mi in self.mi_values else "training_mi", mi,
+                              f"MI > {MIN_OSCILLATING_MI} (the CPG does not oscillate at or below it)")
+        if not self.seconds > self.settle_s >= 0:
+            raise invalid(owner, "seconds", self.seconds, f"> settle_s ({self.settle_s})")
+
+    @property
+    def replaces_centers(self) -> bool:
+        return self.preset == "corrected" if self.replace_centers is None else bool(self.replace_centers)
+
+
+@dataclass(frozen=True)
+class SweepRun:
+    """One MI of the sweep (arrays per tick; legs in LEGS order).
+
+    Attributes
+    ----------
+    mi : float
+    t : array, shape (m,), s
+    cpg : array, shape (m, 6, 2)
+    phase : array, shape (m, 6) (target phase the network associates with the CPG state)
+    q_target, q : array, shape (m, 6, 3), rad
+    target_feet, feet : array, shape (m, 6, 3), m, body frame
+    error_mm : array, shape (m, 6)
+        Distance of the foot from the target loop at the network's phase, mm.
+    command_error_mm : array, shape (m, 6)
+        The same for the foot the commanded angles would give (forward kinematics of the network's
+        output): the network's own share of the error, without the servo's lag.
+    period_s : float (free CPG period at this MI)
+    settle_ticks : int
+    """
+
+    mi: float
+    t: np.ndarray
+    cpg: np.ndarray
+    phase: np.ndarray
+    q_target: np.ndarray
+    q: np.ndarray
+    target_feet: np.ndarray
+    feet: np.ndarray
+    error_mm: np.ndarray
+    command_error_mm: np.ndarray
+    period_s: float
+    settle_ticks: int
+
+    @property
+    def rmse_mm(self) -> np.ndarray:
+        """Per-leg RMS tracking error after the settling time, shape (6,)."""
+        e = self.error_mm[self.settle_ticks:]
+        return np.sqrt((e**2).mean(axis=0))
+
+    @property
+    def command_rmse_mm(self) -> np.ndarray:
+        """Per-leg RMS error of the commanded foot after the settling time, shape (6,)."""
+        e = self.command_error_mm[self.settle_ticks:]
+        return np.sqrt((e**2).mean(axis=0))
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """All MI values of one sweep."""
+
+    params: SweepParams
+    runs: list[SweepRun]
+    wall_s: float
+
+    def summary(self) -> list[dict]:
+        """``{mi, leg, rmse_mm, period_s}`` per MI and leg (what ``medaextra mi-sweep --json`` prints)."""
+        return [{"mi": r.mi, "leg": leg, "rmse_mm": round(float(r.rmse_mm[i]), 3), "period_s": round(r.period_s, 4),
+                 "command_rmse_mm": round(float(r.command_rmse_mm[i]), 3)}
+                for r in self.runs for i, leg in enumerate(LEGS)]
+
+    def to_frame(self) -> pd.DataFrame:
+        """Tidy records: one row per MI, tick and leg."""
+        frames = []
+        for r in self.runs:
+            m = len(r.t)
+            d = {"mi": np.repeat(r.mi, m * 6), "tick": np.repeat(np.arange(m), 6), "t": np.repeat(r.t, 6),
+                 "leg": np.tile(LEGS, m), "phase": r.phase.ravel(), "o1": r.cpg[..., 0].ravel(),
+                 "o2": r.cpg[..., 1].ravel(), "error_mm": r.error_mm.ravel(),
+                 "command_error_mm": r.command_error_mm.ravel(),
+                 "settled": np.repeat(np.arange(m) >= r.settle_ticks, 6)}
+            for k, ax in enumerate("xyz"):
+                d[f"target_{ax}"] = r.target_feet[..., k].ravel()
+                d[f"foot_{ax}"] = r.feet[..., k].ravel()
+            for j, joint in enumerate(("tc", "ctr", "fti")):
+                d[f"{joint}_target"] = r.q_target[..., j].ravel()
+                d[f"{joint}"] = r.q[..., j].ravel()
+            frames.append(pd.DataFrame(d))
+        return pd.concat(frames, ignore_index=True)
+
+    def to_csv(self, path) -> None:
+        """Write :meth:`to_frame` to ``path`` atomically."""
+        from medaextra.files import atomic_target
+
+        with atomic_target(path) as tmp:
+            self.to_frame().to_csv(tmp, index=False)
+
+
+def network_phase(o: np.ndarray, centers: np.ndarray) -> np.ndarray:
+    """Target phase (cycles, [0, 1)) the network associates with CPG states, by angle.
+
+    Parameters
+    ----------
+    o : array, shape (..., 6, 2)
+    centers : array, shape (6, N, 2), consecutive in time (centre k <-> target sample k)
+    """
+    n = centers.shape[1]
+    ang_c = np.unwrap(np.arctan2(centers[..., 1], centers[..., 0]), axis=-1)  # (6, N), monotonic
+    direction = np.sign(ang_c[:, -1] - ang_c[:, 0])  # (6,)
+    ang = np.arctan2(o[..., 1], o[..., 0])
+    out = np.empty(ang.shape)
+    for i in range(centers.shape[0]):
+        a = direction[i] * ang_c[i]  # increasing
+        xp = np.r_[a, a[0] + 2 * np.pi]  # close the cycle: after centre N-1 comes centre 0
+        fp = np.arange(n + 1, dtype=float)
+        x = a[0] + np.mod(direction[i] * ang[..., i] - a[0], 2 * np.pi)
+        out[..., i] = np.interp(x, xp, fp) / n
+    return np.mod(out, 1.0)
+
+
+def _network_for(params: SweepParams, mi: float, traj: JointTrajectory, base: Training) -> PremotorNetwork:
+    if not params.replaces_centers or mi == params.training_mi and params.preset == "corrected":
+        return base.delta if params.preset == "thesis" else base.closed
+    tr = train(traj, centers="uniform", mi=mi, preset=params.preset)
+    return tr.closed
+
+
+def mi_sweep(params: SweepParams | None = None, seed: int = 0, recording=None) -> Sweep:
+    """Run the held robot under open-loop CPG -> premotor network control at each MI.
+
+    Per tick and leg: one CPG step (no feedback), the network's joint outputs sent as position
+    targets, the robot stepped one 10 ms tick, the foot compared with the target loop at the
+    network's phase (module docstring).
+    """
+    from medaextra.footloops import analyse_recording
+    from medaextra.premotor import preset_training
+    from medaextra.rbf import limit_cycle
+    from medaextra.trajectories import metric_trajectories, thesis_trajectories
+
+    p = params or SweepParams()
+    rng = np.random.default_rng(seed)
+    rec = recording or analyse_recording()
+    if p.preset == "thesis":
+        traj, _ = thesis_trajectories(rec.thesis_loops)
+        base = preset_training("thesis", rec) if p.training_mi == 0.1 else train(traj, window=8, mi=p.training_mi)
+    else:
+        traj = metric_trajectories(rec.loops)
+        base = train(traj, centers="uniform", mi=p.training_mi, preset="corrected")
+    sim_params = replace(p.sim, mode="held")
+    dt = sim_params.control_dt_s
+    n = int(round(p.seconds / dt))
+    settle = int(round(p.settle_s / dt))
+    start_phase = rng.uniform(0.0, 1.0, size=6)
+    limits = RobotGeometry().joint_limits
+    lo, hi = limits[..., 0], limits[..., 1]
+    t0 = time.perf_counter()
+    runs = []
+    for mi in p.mi_values:
+        net = _network_for(p, mi, traj, base)
+        cp = CPGParams(mi=mi)
+        orbit, per, _ = limit_cycle(mi)
+        if p.preset == "thesis":
+            o = np.zeros((6, 2))  # §6 bug 5: all online CPGs start at (0, 0)
+        else:
+            o = orbit[(start_phase * per).astype(int) + 1]
+        first = net.predict(o)[:, :3]
+        with Simulator(sim_params, pose=np.clip(first, lo, hi)) as sim:
+            rec_o = np.empty((n, 6, 2))
+            q_t = np.empty((n, 6, 3))
+            q = np.empty((n, 6, 3))
+            feet = np.empty((n, 6, 3))
+            for k in range(n):
+                o, _ = so2_step(o, cp)
+                target = net.predict(o)[:, :3]
+                obs = sim.step(np.clip(target, lo, hi))  # the joints cannot pass their limits anyway
+                rec_o[k], q_t[k], q[k], feet[k] = o, target, obs.q, obs.feet_in_body_frame()
+        phase = network_phase(rec_o, net.centers)
+        tgt_feet = traj.feet_at_leg_phases(phase)
+        err = np.linalg.norm(feet - tgt_feet, axis=-1) * 1000.0
+        commanded = forward(np.clip(q_t, lo, hi))
+        cmd_err = np.linalg.norm(commanded - tgt_feet, axis=-1) * 1000.0
+        runs.append(SweepRun(mi=mi, t=np.arange(1, n + 1) * dt, cpg=rec_o, phase=phase, q_target=q_t, q=q,
+                             target_feet=tgt_feet, feet=feet, error_mm=err, command_error_mm=cmd_err,
+                             period_s=per * dt, settle_ticks=settle))
+    return Sweep(params=p, runs=runs, wall_s=time.perf_counter() - t0)

@@ -1,0 +1,54 @@
+import numpy as np
+import pytest
+
+from medaextra import experiments as E
+from medaextra import rbf
+
+
+@pytest.fixture(scope="module")
+def short_thesis():
+    return E.mi_sweep(E.SweepParams(preset="thesis", mi_values=(0.1, 0.3), seconds=2.0, settle_s=1.0))
+
+
+def test_error_grows_from_the_training_mi_to_the_largest(short_thesis):
+    at_train, at_max = short_thesis.runs
+    assert np.all(at_train.rmse_mm[:3] < at_max.rmse_mm[:3])
+    assert np.all(at_train.command_rmse_mm[:3] < at_max.command_rmse_mm[:3])  # the network's own share too
+    assert at_max.period_s == pytest.approx(0.214, abs=0.002)
+
+
+def test_same_seed_bit_identical():
+    p = E.SweepParams(preset="corrected", mi_values=(0.15,), seconds=1.0, settle_s=0.5)
+    a = E.mi_sweep(p, seed=3).runs[0]
+    b = E.mi_sweep(p, seed=3).runs[0]
+    for name in ("cpg", "q", "feet", "error_mm"):
+        assert getattr(a, name).tobytes() == getattr(b, name).tobytes()
+    c = E.mi_sweep(p, seed=4).runs[0]
+    assert not np.array_equal(a.cpg, c.cpg)  # the seed sets the corrected preset's initial phases
+
+
+@pytest.mark.parametrize("mi", [0.005, 0.0, -0.1, float("nan")])
+def test_non_oscillating_mi_is_a_clear_error(mi):
+    with pytest.raises(ValueError, match=r"SweepParams\.mi_values = .* is invalid: must be MI > 0\.005"):
+        E.SweepParams(mi_values=(0.1, mi))
+
+
+def test_records_are_tidy(short_thesis, tmp_path):
+    df = short_thesis.to_frame()
+    assert len(df) == 2 * 200 * 6
+    assert set(df.leg) == {"RF", "RM", "RH", "LF", "LM", "LH"}
+    for col in ("target_x", "foot_z", "tc_target", "fti", "o1", "phase", "error_mm"):
+        assert col in df
+    short_thesis.to_csv(tmp_path / "s.csv")
+    assert (tmp_path / "s.csv").read_text().startswith("mi,tick,t,leg")
+    rows = short_thesis.summary()
+    assert rows[0].keys() >= {"mi", "leg", "rmse_mm", "period_s"} and len(rows) == 12
+
+
+def test_network_phase_maps_centres_to_their_samples():
+    c = rbf.uniform_centers(0.1)
+    centers = np.broadcast_to(c, (6, 40, 2))
+    ph = E.network_phase(np.broadcast_to(c[:, None, :], (40, 6, 2)), centers)
+    np.testing.assert_allclose(ph[:, 0], np.arange(40) / 40, atol=1e-12)
+    mid = (c[3] + c[4]) / 2
+    assert 3 / 40 < E.network_phase(np.broadcast_to(mid, (6, 2)), centers)[0] < 4 / 40
