@@ -11,6 +11,8 @@ parts:
       - file: notebooks/04_cpg
       - file: notebooks/05_premotor_network
       - file: notebooks/06_mi_sweep
+      - file: notebooks/07_online_adaptation
+      - file: notebooks/08_gait
   - caption: Back matter
     chapters:
       - file: book/references

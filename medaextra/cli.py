@@ -218,6 +218,44 @@ def _cmd_mi_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_alpha(text: str):
+    if text == "adaptive":
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise ValueError(f"--alpha = {text!r} is invalid: must be 'adaptive' or a number >= 0") from None
+    if not value >= 0:
+        raise ValueError(f"--alpha = {text!r} is invalid: must be 'adaptive' or a number >= 0")
+    return value
+
+
+def _cmd_walk(args: argparse.Namespace) -> int:
+    from medaextra.controller import preset
+    from medaextra.experiments import walk
+    from medaextra.sim import SimParams
+
+    params = preset(args.preset, alpha=_parse_alpha(args.alpha))
+    record = walk(params, seconds=args.seconds, seed=args.seed, sim=SimParams(masses=args.masses),
+                  progress=not args.quiet, label=f"walk {args.preset} alpha={args.alpha}")
+    if args.csv:
+        record.to_csv(args.csv)
+        print(f"wrote {args.csv} ({len(record.t)} ticks)", file=sys.stderr)
+    m = record.metrics()
+    keys = ("distance_m", "forward_speed_m_s", "speed_bl_s", "heading_change_deg", "fell", "alpha_final")
+    out = {k: m[k] for k in keys}
+    out.update({k: m[k] for k in m if k not in keys})
+    if record.failure:
+        out["failure"] = record.failure
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        print(f"{args.preset}, alpha {args.alpha}, {m['duration_s']:.1f} s: {m['distance_m']:.2f} m, "
+              f"{m['forward_speed_m_s']:.3f} m/s ({m['speed_bl_s']:.2f} BL/s), heading {m['heading_change_deg']:+.0f} deg, "
+              f"fell: {m['fell']}; final alpha " + " ".join(f"{a:.3f}" for a in m["alpha_final"]))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     parser = argparse.ArgumentParser(
@@ -274,6 +312,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print a JSON list of {mi, leg, rmse_mm, period_s}")
     p.add_argument("--csv", default=None, help="also write the per-tick records to this CSV file")
     p.set_defaults(func=_cmd_mi_sweep)
+
+    p = sub.add_parser("walk", help="walk online: CPG, premotor network, force feedback, dual-rate learner")
+    p.add_argument("--preset", choices=("thesis", "corrected"), default="thesis")
+    p.add_argument("--alpha", default="adaptive", help="'adaptive' (default) or a fixed feedback strength")
+    p.add_argument("--seconds", type=float, default=60.0, help="simulated seconds (default 60)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the force noise (and random initial phases)")
+    p.add_argument("--masses", default="thesis", help="mass model: thesis (default) or insect")
+    p.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    p.add_argument("--csv", default=None, help="write the per-tick record to this CSV file")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_walk)
 
     p = sub.add_parser("robot", help="the simulated robot: checks, URDF")
     rb_sub = p.add_subparsers(dest="robot_command", metavar="ACTION", required=True)

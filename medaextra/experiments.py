@@ -262,3 +262,114 @@ def mi_sweep(params: SweepParams | None = None, seed: int = 0, recording=None) -
                              target_feet=tgt_feet, feet=feet, error_mm=err, command_error_mm=cmd_err,
                              period_s=per * dt, settle_ticks=settle))
     return Sweep(params=p, runs=runs, wall_s=time.perf_counter() - t0)
+
+
+# ----------------------------------------------------------------------------------------------
+# Walking online (thesis §4.4, §5.2-5.3)
+# ----------------------------------------------------------------------------------------------
+
+def walk(params, seconds: float = 60.0, seed: int = 0, sim: SimParams | None = None, network=None,
+         progress: bool = False, label: str = "", snapshots_at: tuple[float, ...] = (),
+         snapshot_view: str = "perspective"):
+    """The thesis's walking protocol: released on the floor at t = 0, joint targets from
+    ``params.targets_start_s`` (1 s), feedback and learning from ``params.learning_start_s`` (3 s).
+
+    Parameters
+    ----------
+    params : medaextra.controller.ControllerParams
+    seconds : float
+        Simulated duration (the thesis: 60 s).
+    seed : int
+        Seeds the force noise and, with ``initial_phases="random"``, the CPG phases.
+    sim : SimParams, optional (mode forced to ``free``; failures are flagged, not raised)
+    network : PremotorNetwork, optional (default: the shipped one named by ``params.network``)
+    progress : bool
+        Show a tqdm progress bar.
+    snapshots_at : tuple of float
+        Times (s) at which to take a picture; returned in ``record.snapshots`` order by
+        :func:`walk` as the second value when given.
+
+    Returns
+    -------
+    medaextra.records.WalkRecord (and a dict time -> image when ``snapshots_at`` is given)
+    """
+    from medaextra.controller import Controller
+    from medaextra.records import WalkRecord
+    from medaextra.sim import VIEWS
+
+    sp = replace(sim or SimParams(), mode="free", on_failure="flag")
+    rng = np.random.default_rng(seed)
+    ctl = Controller(params, network, masses=sp.masses)
+    ctl.reset(rng)
+    dt = sp.control_dt_s
+    n = int(round(seconds / dt))
+    keys = ("cpg", "targets", "q", "force", "force_bar", "contact", "predicted", "error", "k_fast", "k_slow",
+            "alpha", "fp", "base_pos", "rpy")
+    buf = {k: [] for k in keys}
+    shots = {}
+    shot_ticks = {int(round(ts / dt)): ts for ts in snapshots_at}
+    lo, hi = RobotGeometry().joint_limits[..., 0], RobotGeometry().joint_limits[..., 1]
+    ticks = range(n)
+    if progress:
+        from tqdm import tqdm
+
+        ticks = tqdm(ticks, desc=label or "walk", unit="tick", leave=False)
+    failure = None
+    with Simulator(sp) as simulator:
+        obs = simulator.step()
+        for k in ticks:
+            t = (k + 1) * dt
+            out = ctl.step(obs.foot_force, t, rng.normal(0.0, params.force_noise_n, 6))
+            target = np.clip(out.targets, lo, hi) if t > params.targets_start_s else simulator.pose
+            obs = simulator.step(target)
+            st = ctl.state
+            for key, val in (("cpg", st.o), ("targets", out.targets), ("q", obs.q), ("force", obs.foot_force),
+                             ("force_bar", out.force_bar), ("contact", out.contact), ("predicted", out.predicted),
+                             ("error", out.error), ("k_fast", st.k_fast), ("k_slow", st.k_slow),
+                             ("alpha", st.alpha), ("fp", out.fp), ("base_pos", obs.base_pos), ("rpy", obs.rpy)):
+                buf[key].append(np.array(val, copy=True))
+            if k + 1 in shot_ticks:
+                shots[shot_ticks[k + 1]] = simulator.snapshot(**VIEWS[snapshot_view])
+            if obs.failure is not None:
+                failure = obs.failure
+                break
+    m = len(buf["cpg"])
+    record = WalkRecord(t=np.arange(1, m + 1) * dt, failure=failure, label=label,
+                        **{k: np.array(v) for k, v in buf.items()})
+    return (record, shots) if snapshots_at else record
+
+
+ORIGINAL_ALPHA: dict[str, tuple[float, ...]] = {  # IMPLEMENTATION_NOTES §5, sf_adapt.csv
+    # leg: alpha at 10, 20, 30, 50 s and final (about 62.7 s)
+    "RF": (0.047, 0.099, 0.113, 0.096, 0.0997),
+    "RM": (0.069, 0.105, 0.128, 0.107, 0.1189),
+    "RH": (0.106, 0.149, 0.126, 0.162, 0.1545),
+    "LF": (0.058, 0.079, 0.103, 0.097, 0.0898),
+    "LM": (0.071, 0.096, 0.115, 0.111, 0.1200),
+    "LH": (0.113, 0.141, 0.153, 0.153, 0.1729),
+}
+"""The original's adaptive alpha per leg at 10, 20, 30, 50 s and at the end of its 60-s run."""
+ORIGINAL_ALPHA_TIMES_S: tuple[float, ...] = (10.0, 20.0, 30.0, 50.0, 62.7)
+
+ORIGINAL_CONTACT_FRACTION: dict[str, tuple[float, ...]] = {  # IMPLEMENTATION_NOTES §5, gait_*.csv, legs RF..LH
+    "fixed": (0.318, 0.347, 0.642, 0.315, 0.435, 0.565),
+    "adaptive": (0.318, 0.343, 0.622, 0.293, 0.403, 0.622),
+}
+"""Contact fractions of the original's 60-s walks (legs in LEGS order)."""
+ORIGINAL_TOUCHDOWNS: dict[str, tuple[int, int]] = {"fixed": (500, 800), "adaptive": (466, 724)}  # §5, per leg
+ORIGINAL_CPG_PERIOD_S: dict[str, float] = {"fixed": 0.706, "adaptive": 0.719}  # §5, cpg_*.csv
+
+
+def walk_benchmark(params, seconds: float = 60.0, seed: int = 0, sim: SimParams | None = None) -> dict:
+    """Wall time of a closed-loop walk against bare physics stepping of the same model for the same
+    simulated time, measured in the same process (bare stepping second)."""
+    sp = replace(sim or SimParams(), mode="free")
+    t0 = time.perf_counter()
+    record = walk(params, seconds=seconds, seed=seed, sim=sp)
+    t_walk = time.perf_counter() - t0
+    with Simulator(sp) as simulator:
+        t0 = time.perf_counter()
+        simulator.step_bare(int(round(seconds / sp.control_dt_s)))
+        t_bare = time.perf_counter() - t0
+    return {"simulated_s": float(record.t[-1]), "walk_wall_s": t_walk, "bare_wall_s": t_bare,
+            "ratio_bare_over_walk": t_bare / t_walk, "real_time_factor": float(record.t[-1]) / t_walk}

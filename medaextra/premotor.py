@@ -69,9 +69,18 @@ class PremotorNetwork:
         if not (np.all(np.isfinite(c)) and np.all(np.isfinite(w))):
             raise invalid("PremotorNetwork", "weights", "non-finite values", "finite centres and weights")
 
-    def predict(self, o: np.ndarray) -> np.ndarray:
-        """Outputs for CPG states ``o`` of shape (..., 6, 2): shape (..., 6, 4)."""
-        phi = rbf.kernels(np.asarray(o, float)[..., None, :], self.centers, self.params)[..., 0, :]
+    def predict(self, o: np.ndarray, denominators: np.ndarray | None = None) -> np.ndarray:
+        """Outputs for CPG states ``o`` of shape (..., 6, 2): shape (..., 6, 4).
+
+        ``denominators`` (shape (6,)) replaces the kernel denominator per leg, to evaluate the network
+        as the original's online code did (``exp(-d^2 / sigma_leg)``, bug 2).
+        """
+        o = np.asarray(o, float)
+        if denominators is None:
+            phi = rbf.kernels(o[..., None, :], self.centers, self.params)[..., 0, :]
+        else:
+            d2 = ((o[..., None, :] - self.centers) ** 2).sum(axis=-1)  # (..., 6, N)
+            phi = np.exp(-d2 / np.asarray(denominators, float)[:, None])
         return np.einsum("...ln,lnk->...lk", phi, self.weights)
 
 

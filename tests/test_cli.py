@@ -115,3 +115,17 @@ def test_mi_sweep_json_and_csv(capsys, tmp_path):
     assert out.is_file()
     assert cli.main(["mi-sweep", "--mi", "0.004"]) == 2
     assert "MI > 0.005" in capsys.readouterr().err
+
+
+def test_walk_json_and_csv(capsys, tmp_path):
+    out = tmp_path / "walk.csv"
+    assert cli.main(["walk", "--preset", "corrected", "--alpha", "0.1", "--seconds", "1.5", "--seed", "2",
+                     "--json", "--csv", str(out), "--quiet"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    for key in ("distance_m", "forward_speed_m_s", "speed_bl_s", "heading_change_deg", "fell", "alpha_final"):
+        assert key in res
+    assert len(res["alpha_final"]) == 6
+    header = out.read_text().splitlines()[0]
+    assert header.startswith("t,contact_RF,force_RF,alpha_RF,o1_RF,o2_RF")
+    assert cli.main(["walk", "--alpha", "strong", "--seconds", "1", "--quiet"]) == 2
+    assert "--alpha = 'strong' is invalid" in capsys.readouterr().err

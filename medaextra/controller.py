@@ -1,0 +1,239 @@
+"""The decentralized per-leg controller (thesis §3.2, Fig 3.6; IMPLEMENTATION_NOTES §4.3).
+
+Every leg runs the same module, with no neural links between legs; :func:`controller_step` runs all
+six at once, in the original's order:
+
+1. force pre-processing: Gaussian noise on the raw foot force, a 4-sample moving average ``F_bar``,
+   a normalisation ``F_tilde = F_bar * scale``;
+2. feedback into the CPG from the previous tick's pre-activations:
+   ``S1 = -alpha F_tilde cos(a1)``, ``S2 = -alpha F_tilde sin(a2)``;
+3. one SO(2) CPG step (:mod:`medaextra.cpg`);
+4. the premotor network (:mod:`medaextra.premotor`): TC, CTr, FTi targets and the FP output;
+5. the forward model (:mod:`medaextra.forward_model`): P1 low-pass, P2 predicted contact ``G``;
+6. after ``learning_start_s``: measured contact ``c = F_bar > threshold``, error ``e = |G - c|``,
+   and the dual-rate learner (:mod:`medaextra.learning`) sets alpha for the next tick; with a fixed
+   alpha, alpha switches from 0 to that value at ``learning_start_s``.
+
+:func:`preset` builds the ``thesis`` and ``corrected`` parameter sets; every difference is a named
+field, so a chapter can switch one fix at a time with :func:`dataclasses.replace`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from medaextra.cpg import CPGParams, so2_step
+from medaextra.forward_model import ForwardModelParams, contact_error, forward_model_step
+from medaextra.learning import DualRateParams, dual_rate_step
+from medaextra.morphology import mass_model
+from medaextra.premotor import PremotorNetwork
+from medaextra.validation import check_non_negative, check_positive, invalid
+
+THESIS_ONLINE_SIGMA: tuple[float, ...] = (0.2, 0.12, 0.15, 0.2, 0.12, 0.15)  # §4.3 step 5, legs RF..LH
+THESIS_SCENE_KG: float = 18.0242  # the scene's total mass (§2.4)
+THESIS_FORCE_DIVISOR_KG: float = 8.0 + 1.6121 + 6.0  # §4.3 step 2: "body weight + all leg parts + foot weight"
+
+
+@dataclass(frozen=True, kw_only=True)
+class ControllerParams:
+    """Everything the per-leg modules need; :func:`preset` gives the two named sets.
+
+    Attributes
+    ----------
+    mi : float
+        CPG modulatory input (§4.1: S = 0.1).
+    network : str
+        Which default premotor network to use (``"thesis"`` or ``"corrected"``, :data:`premotor.DERIVED`).
+    online_kernel : ``"sigma"`` or ``"trained"``
+        ``sigma``: evaluate the network with ``exp(-d^2 / sigma_leg)`` as the original C++ did (bug 2);
+        ``trained``: with the kernel it was trained with.
+    online_sigma : tuple of 6 float
+        The C++ per-leg widths (§4.3: 0.2 / 0.12 / 0.15 fore / mid / hind).
+    forward_model : ForwardModelParams
+    learner : DualRateParams
+    alpha : float or None
+        None: adaptive (dual-rate learner); a number: fixed feedback strength.
+    learning_start_s : float
+        Feedback and learning start here (§4.2: t > 3 s); alpha is 0 before.
+    targets_start_s : float
+        Joint targets are sent only after this time (§4.2: t > 1 s); the start pose holds before.
+    force_window : int
+        Moving-average length (§4.3 step 1: 4).
+    force_noise_n : float
+        Standard deviation of the Gaussian noise added to each raw force, N (§4.1: 0.1).
+    force_normalisation : ``"thesis"`` or ``"tripod"``
+        ``thesis``: ``F_tilde = 0.5 F_bar / (15.6121 kg x mass ratio)`` (0.032026 per N for the scene's
+        masses, bug 13); ``tripod``: ``F_tilde = F_bar / (m g / 3)``, so a leg carrying a third of the
+        weight reads 1 (ANCHORS).
+    contact_threshold_fraction : float
+        Measured contact when ``F_bar`` exceeds this fraction of the robot's weight (the original's
+        5 N on the 18.02 kg scene).
+    initial_phases : ``"identical"`` or ``"random"``
+        ``identical``: every CPG starts at (0, 0) (bug 5); ``random``: on its limit cycle at a phase
+        drawn from the seed.
+    """
+
+    mi: float = 0.1  # §4.1
+    network: str = "thesis"
+    online_kernel: str = "sigma"  # bug 2
+    online_sigma: tuple[float, ...] = THESIS_ONLINE_SIGMA
+    forward_model: ForwardModelParams = field(default_factory=ForwardModelParams)
+    learner: DualRateParams = field(default_factory=DualRateParams)
+    alpha: float | None = None
+    learning_start_s: float = 3.0  # §4.2
+    targets_start_s: float = 1.0  # §4.2
+    force_window: int = 4  # §4.3 step 1
+    force_noise_n: float = 0.1  # §4.1
+    force_normalisation: str = "thesis"
+    contact_threshold_fraction: float = 5.0 / (THESIS_SCENE_KG * 9.81)  # §4.3 step 7: 5 N
+    initial_phases: str = "identical"  # bug 5
+
+    def __post_init__(self) -> None:
+        owner = "ControllerParams"
+        check_positive(owner, "mi", self.mi)
+        if self.online_kernel not in ("sigma", "trained"):
+            raise invalid(owner, "online_kernel", self.online_kernel, "'sigma' (the original C++) or 'trained'")
+        if len(self.online_sigma) != 6 or min(self.online_sigma) <= 0:
+            raise invalid(owner, "online_sigma", self.online_sigma, "six positive widths")
+        if self.alpha is not None:
+            check_non_negative(owner, "alpha", self.alpha)
+        check_non_negative(owner, "learning_start_s", self.learning_start_s)
+        check_non_negative(owner, "targets_start_s", self.targets_start_s)
+        if not isinstance(self.force_window, int) or self.force_window < 1:
+            raise invalid(owner, "force_window", self.force_window, "an integer >= 1")
+        check_non_negative(owner, "force_noise_n", self.force_noise_n)
+        if self.force_normalisation not in ("thesis", "tripod"):
+            raise invalid(owner, "force_normalisation", self.force_normalisation, "'thesis' or 'tripod'")
+        check_positive(owner, "contact_threshold_fraction", self.contact_threshold_fraction)
+        if self.initial_phases not in ("identical", "random"):
+            raise invalid(owner, "initial_phases", self.initial_phases, "'identical' or 'random'")
+
+    @property
+    def adaptive(self) -> bool:
+        return self.alpha is None
+
+    def force_scale(self, masses: str, g: float = 9.81) -> float:
+        """Factor from ``F_bar`` (N) to the CPG drive ``F_tilde`` for a mass model."""
+        m = mass_model(masses).total_kg
+        if self.force_normalisation == "thesis":
+            return 0.5 / (THESIS_FORCE_DIVISOR_KG * m / THESIS_SCENE_KG)
+        return 3.0 / (m * g)
+
+    def contact_threshold_n(self, masses: str, g: float = 9.81) -> float:
+        return self.contact_threshold_fraction * mass_model(masses).total_kg * g
+
+
+def preset(name: str, alpha: float | None = None) -> ControllerParams:
+    """The named parameter sets.
+
+    ``thesis``: the original as it ran (per-leg online kernel widths, inverted forward model, all CPGs
+    identical at (0, 0), the 15.6121 normalisation, the thesis network).
+    ``corrected``: the fixes of IMPLEMENTATION_NOTES §6, each a field: the trained kernel (bug 2),
+    the intended forward-model polarity (bug 3), random initial phases (bug 5), tripod-share force
+    normalisation (bug 13), and the corrected network (metric trajectories, centres over one period, bug 6).
+    """
+    base = ControllerParams(alpha=alpha)
+    if name == "thesis":
+        return base
+    if name == "corrected":
+        return replace(base, network="corrected", online_kernel="trained",
+                       forward_model=ForwardModelParams(polarity="intended"), initial_phases="random",
+                       force_normalisation="tripod")
+    raise invalid("preset", "name", name, "'thesis' or 'corrected'")
+
+
+@dataclass
+class ControllerState:
+    """Per-leg state (arrays over the six legs, LEGS order)."""
+
+    o: np.ndarray  # (6, 2) CPG outputs
+    a: np.ndarray  # (6, 2) CPG pre-activations of the last step
+    lp: np.ndarray  # (6,) P1 low-pass
+    k_fast: np.ndarray  # (6,)
+    k_slow: np.ndarray  # (6,)
+    alpha: np.ndarray  # (6,)
+    force_buffer: np.ndarray  # (6, window) raw (noisy) forces, newest last
+
+
+@dataclass(frozen=True)
+class StepOutput:
+    """What one controller tick produced (all shape (6,) or (6, 3))."""
+
+    targets: np.ndarray
+    fp: np.ndarray
+    predicted: np.ndarray
+    contact: np.ndarray
+    error: np.ndarray
+    force_bar: np.ndarray
+    force_tilde: np.ndarray
+    feedback: np.ndarray  # (6, 2)
+
+
+class Controller:
+    """The six per-leg modules with their network; ``step`` is one 10 ms control tick.
+
+    Parameters
+    ----------
+    params : ControllerParams
+    network : PremotorNetwork, optional (default: the shipped network named by ``params.network``)
+    masses : str
+        The robot's mass model (sets the force scale and the contact threshold).
+    """
+
+    def __init__(self, params: ControllerParams, network: PremotorNetwork | None = None, masses: str = "thesis"):
+        from medaextra.premotor import shipped_network
+
+        self.params = params
+        self.network = network or shipped_network(params.network)
+        self.cpg = CPGParams(mi=params.mi)
+        self.scale = params.force_scale(masses)
+        self.threshold_n = params.contact_threshold_n(masses)
+        self.denominators = (np.asarray(params.online_sigma, float) if params.online_kernel == "sigma" else None)
+        self.state: ControllerState | None = None
+
+    def reset(self, rng: np.random.Generator) -> ControllerState:
+        """Initial state: CPGs at (0, 0) or at random phases of their limit cycle; alpha 0."""
+        from medaextra.rbf import limit_cycle
+
+        if self.params.initial_phases == "identical":
+            o = np.zeros((6, 2))
+        else:
+            orbit, per, _ = limit_cycle(self.params.mi)
+            o = orbit[1 + (rng.uniform(0.0, 1.0, 6) * per).astype(int)].copy()
+        z = np.zeros(6)
+        self.state = ControllerState(o=o, a=np.zeros((6, 2)), lp=z.copy(), k_fast=z.copy(), k_slow=z.copy(),
+                                     alpha=z.copy(), force_buffer=np.zeros((6, self.params.force_window)))
+        return self.state
+
+    def step(self, force_raw: np.ndarray, t: float, noise: np.ndarray) -> StepOutput:
+        """Advance every leg one tick with this tick's raw foot forces (N) and noise samples (N)."""
+        self.state, out = controller_step(self.state, force_raw, t, noise, self)
+        return out
+
+
+def controller_step(state: ControllerState, force_raw: np.ndarray, t: float, noise: np.ndarray,
+                    ctl: Controller) -> tuple[ControllerState, StepOutput]:
+    """The per-leg step of IMPLEMENTATION_NOTES §4.3 for all six legs (a new state is returned)."""
+    p = ctl.params
+    buf = np.roll(state.force_buffer, -1, axis=1)
+    buf[:, -1] = np.asarray(force_raw, float) + noise
+    f_bar = buf.mean(axis=1)
+    f_tilde = f_bar * ctl.scale
+    feedback = np.stack([-state.alpha * f_tilde * np.cos(state.a[:, 0]),
+                         -state.alpha * f_tilde * np.sin(state.a[:, 1])], axis=1)
+    o, a = so2_step(state.o, ctl.cpg, feedback)
+    out = ctl.network.predict(o, ctl.denominators)  # (6, 4)
+    lp, g = forward_model_step(state.lp, out[:, 3], p.forward_model)
+    contact = (f_bar > ctl.threshold_n).astype(float)
+    err = contact_error(g, contact)
+    kf, ks, alpha = state.k_fast, state.k_slow, state.alpha
+    if t > p.learning_start_s:
+        if p.adaptive:
+            kf, ks, alpha = dual_rate_step(kf, ks, err, p.learner)
+        else:
+            alpha = np.full(6, float(p.alpha))
+    new = ControllerState(o=o, a=a, lp=lp, k_fast=kf, k_slow=ks, alpha=alpha, force_buffer=buf)
+    return new, StepOutput(targets=out[:, :3], fp=out[:, 3], predicted=g, contact=contact, error=err,
+                           force_bar=f_bar, force_tilde=f_tilde, feedback=feedback)

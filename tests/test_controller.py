@@ -1,0 +1,90 @@
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from medaextra import controller as C
+from medaextra import experiments as E
+
+
+def _ctl(**kw):
+    return C.Controller(replace(C.preset("thesis"), **kw))
+
+
+def test_thesis_force_scale_is_the_originals():
+    assert C.preset("thesis").force_scale("thesis") == pytest.approx(0.032026, abs=1e-6)
+    assert C.preset("thesis").contact_threshold_n("thesis") == pytest.approx(5.0)
+    # the tripod normalisation reads 1 for a third of the weight
+    corr = C.preset("corrected")
+    from medaextra.morphology import mass_model
+
+    w = mass_model("insect").total_kg * 9.81
+    assert corr.force_scale("insect") * w / 3 == pytest.approx(1.0)
+    assert corr.contact_threshold_n("insect") == pytest.approx(5.0 * w / (18.0242 * 9.81))
+
+
+def test_feedback_slows_a_loaded_leg():
+    """Same CPG, constant load: a positive alpha lengthens the cycle (the leg holds in late stance)."""
+    def cycle_len(alpha, load):
+        ctl = _ctl(alpha=alpha, learning_start_s=0.0, force_noise_n=0.0)
+        ctl.reset(np.random.default_rng(0))
+        o1 = []
+        for k in range(3000):
+            ctl.step(np.full(6, load), t=0.01 * (k + 1), noise=np.zeros(6))
+            o1.append(ctl.state.o[0, 0])
+        o1 = np.array(o1[1000:])
+        up = np.flatnonzero((o1[:-1] < 0) & (o1[1:] >= 0))
+        return np.diff(up).mean() if len(up) > 1 else np.inf
+
+    free = cycle_len(0.0, 50.0)
+    loaded = cycle_len(0.05, 50.0)  # alpha * F_tilde = 0.05 * 50 N * 0.032 = 0.08
+    assert free == pytest.approx(44.7, abs=1.0)
+    assert loaded > free + 2
+
+
+def test_learning_and_feedback_start_late():
+    ctl = _ctl(force_noise_n=0.0)
+    ctl.reset(np.random.default_rng(0))
+    for k in range(400):
+        t = 0.01 * (k + 1)
+        out = ctl.step(np.full(6, 30.0), t, np.zeros(6))
+        if t <= 3.0:
+            assert np.all(ctl.state.alpha == 0) and np.all(out.feedback == 0)
+    assert np.all(ctl.state.alpha > 0)
+
+
+def test_identical_and_random_initial_phases():
+    a = C.Controller(C.preset("thesis"))
+    s = a.reset(np.random.default_rng(1))
+    assert np.all(s.o == 0)
+    b = C.Controller(C.preset("corrected"))
+    s1 = b.reset(np.random.default_rng(1)).o.copy()
+    s2 = b.reset(np.random.default_rng(2)).o.copy()
+    assert not np.allclose(s1, s2) and np.all(np.hypot(s1[:, 0], s1[:, 1]) > 0.7)
+
+
+def test_online_kernel_switch_changes_the_targets():
+    bug = C.Controller(C.preset("thesis"))
+    fixed = C.Controller(replace(C.preset("thesis"), online_kernel="trained"))
+    o = bug.network.centers[:, 5]
+    np.testing.assert_allclose(fixed.network.predict(o), bug.network.predict(o), rtol=0)
+    assert not np.allclose(bug.network.predict(o, bug.denominators), fixed.network.predict(o))
+
+
+def test_short_closed_loop_run_is_bit_identical():
+    p = C.preset("corrected", alpha=None)
+    a = E.walk(p, seconds=1.0, seed=5)
+    b = E.walk(p, seconds=1.0, seed=5)
+    for name in ("cpg", "q", "force", "alpha", "base_pos"):
+        assert getattr(a, name).tobytes() == getattr(b, name).tobytes()
+    c = E.walk(p, seconds=1.0, seed=6)
+    assert not np.array_equal(a.cpg, c.cpg)
+
+
+def test_params_validation():
+    with pytest.raises(ValueError, match=r"ControllerParams\.online_kernel"):
+        C.ControllerParams(online_kernel="wide")
+    with pytest.raises(ValueError, match=r"ControllerParams\.alpha"):
+        C.ControllerParams(alpha=-0.1)
+    with pytest.raises(ValueError, match="preset.name"):
+        C.preset("fancy")
