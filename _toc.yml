@@ -13,6 +13,7 @@ parts:
       - file: notebooks/06_mi_sweep
       - file: notebooks/07_online_adaptation
       - file: notebooks/08_gait
+      - file: notebooks/09_self_organized_gait
   - caption: Back matter
     chapters:
       - file: book/references

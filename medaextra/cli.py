@@ -256,6 +256,28 @@ def _cmd_walk(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_selforg(args: argparse.Namespace) -> int:
+    from medaextra import selforg
+
+    if args.seeds < 1:
+        raise ValueError(f"--seeds = {args.seeds} is invalid: must be >= 1")
+    params = selforg.SelforgParams(preset=args.preset, alpha=_parse_alpha(args.alpha), mi=args.mi,
+                                   seconds=args.seconds, events=args.events, compliant=not args.stiff)
+    cache = None if args.no_cache else selforg.default_cache_dir()
+    result = selforg.run_seeds(params, range(1, args.seeds + 1), jobs=args.jobs, scheduler=args.dask,
+                               cache_dir=cache)
+    out = result.to_json()
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        for s in out["seeds"]:
+            print(f"seed {s['seed']:3d}: locked {str(s['locked']):5s} {s['gait_class']:12s} "
+                  f"convergence {s['convergence_cycles']} cycles, {s['speed_bl_s']:.2f} BL/s, fell {s['fell']}")
+        print(f"fraction locked {out['fraction_locked']:.2f}, majority {out['majority_class']} "
+              f"({out['majority_fraction']:.2f})")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     parser = argparse.ArgumentParser(
@@ -323,6 +345,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", default=None, help="write the per-tick record to this CSV file")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_walk)
+
+    p = sub.add_parser("selforg", help="does a gait organize itself? many seeds from random initial phases")
+    p.add_argument("--seeds", type=int, default=10, help="number of seeds (1..N, default 10)")
+    p.add_argument("--alpha", default="0.05", help="0 (uncoupled control), a fixed value, or 'adaptive'")
+    p.add_argument("--preset", choices=("selforg", "corrected"), default="selforg")
+    p.add_argument("--mi", type=float, default=None, help="CPG MI (default: the preset's)")
+    p.add_argument("--seconds", type=float, default=40.0, help="simulated seconds per seed (default 40)")
+    p.add_argument("--events", choices=("commanded", "contact"), default="commanded",
+                   help="lift-offs from the commanded stance (default) or from measured contact")
+    p.add_argument("--stiff", action="store_true", help="stiff position servo instead of compliant joints")
+    p.add_argument("--jobs", type=int, default=1, help="parallel worker processes (joblib)")
+    p.add_argument("--dask", default=None, metavar="ADDRESS",
+                   help="run on a Dask cluster through joblib's Dask backend ('local' starts one)")
+    p.add_argument("--no-cache", action="store_true", help="do not read or write .cache/selforg")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=_cmd_selforg)
 
     p = sub.add_parser("robot", help="the simulated robot: checks, URDF")
     rb_sub = p.add_subparsers(dest="robot_command", metavar="ACTION", required=True)

@@ -45,7 +45,8 @@ class ControllerParams:
     mi : float
         CPG modulatory input (§4.1: S = 0.1).
     network : str
-        Which default premotor network to use (``"thesis"`` or ``"corrected"``, :data:`premotor.DERIVED`).
+        ``"thesis"`` or ``"corrected"`` (the shipped networks, :data:`premotor.DERIVED`), or
+        ``"aligned"`` (trained at start-up, see ``hold_angle_deg``).
     online_kernel : ``"sigma"`` or ``"trained"``
         ``sigma``: evaluate the network with ``exp(-d^2 / sigma_leg)`` as the original C++ did (bug 2);
         ``trained``: with the kernel it was trained with.
@@ -73,6 +74,24 @@ class ControllerParams:
     initial_phases : ``"identical"`` or ``"random"``
         ``identical``: every CPG starts at (0, 0) (bug 5); ``random``: on its limit cycle at a phase
         drawn from the seed.
+    stand_window_s : (float, float)
+        With ``force_normalisation="standing"`` each leg's force is divided by its own mean load in this
+        window of standing before the targets start (PROTOTYPE_FINDINGS round 2: per-leg normalisation).
+    gate : ``"none"``, ``"hold"``, ``"reset"`` or ``"hold+reset"``
+        The decentralized touch-down gate (PROTOTYPE_FINDINGS round 3), each leg using only its own
+        force: ``hold`` freezes a CPG that would pass from late swing into stance before its foot
+        touches down (at most ``gate_timeout_s``); ``reset`` sets it to the stance-start state (centre 0,
+        phase 0 = touch-down) when the foot touches down in the second half of swing. Needs a network
+        whose phase 0 is touch-down (the corrected trajectories).
+    hold_angle_deg, hold_lead : float
+        ``network="aligned"``: the corrected trajectories trained at ``mi`` with each leg's centres
+        shifted so that the CPG angle ``hold_angle_deg`` (where a loaded unit stops, see
+        :func:`medaextra.cpg.hold_point`) falls ``hold_lead`` cycles before lift-off.
+    control_dt_s : float
+        Duration of one tick (for the gate's timeout), s.
+    trajectory : ``"insect"`` or ``"straight"``
+        ``network="aligned"`` only: train on the metric insect loops or on straight-line stance strokes
+        (:func:`medaextra.trajectories.straight_line_trajectories`, duty 0.70, stride 0.12 m).
     """
 
     mi: float = 0.1  # §4.1
@@ -89,6 +108,13 @@ class ControllerParams:
     force_normalisation: str = "thesis"
     contact_threshold_fraction: float = 5.0 / (THESIS_SCENE_KG * 9.81)  # §4.3 step 7: 5 N
     initial_phases: str = "identical"  # bug 5
+    stand_window_s: tuple[float, float] = (0.5, 1.0)
+    gate: str = "none"
+    gate_timeout_s: float = 0.3  # PROTOTYPE_FINDINGS round 3
+    hold_angle_deg: float = 130.0  # PROTOTYPE_FINDINGS round 1 / cpg.hold_point: loaded unit stops near 124-134 deg
+    hold_lead: float = 0.06  # cycles before lift-off at which the hold point sits (ANCHORS checklist 2)
+    control_dt_s: float = 0.01
+    trajectory: str = "insect"
 
     def __post_init__(self) -> None:
         owner = "ControllerParams"
@@ -104,8 +130,18 @@ class ControllerParams:
         if not isinstance(self.force_window, int) or self.force_window < 1:
             raise invalid(owner, "force_window", self.force_window, "an integer >= 1")
         check_non_negative(owner, "force_noise_n", self.force_noise_n)
-        if self.force_normalisation not in ("thesis", "tripod"):
-            raise invalid(owner, "force_normalisation", self.force_normalisation, "'thesis' or 'tripod'")
+        if self.force_normalisation not in ("thesis", "tripod", "standing"):
+            raise invalid(owner, "force_normalisation", self.force_normalisation, "'thesis', 'tripod' or 'standing'")
+        if self.gate not in ("none", "hold", "reset", "hold+reset"):
+            raise invalid(owner, "gate", self.gate, "'none', 'hold', 'reset' or 'hold+reset'")
+        if self.trajectory not in ("insect", "straight"):
+            raise invalid(owner, "trajectory", self.trajectory, "'insect' or 'straight'")
+        if self.network not in ("thesis", "corrected", "aligned"):
+            raise invalid(owner, "network", self.network, "'thesis', 'corrected' or 'aligned'")
+        lo, hi = self.stand_window_s
+        if not 0 <= lo < hi <= self.targets_start_s:
+            raise invalid(owner, "stand_window_s", self.stand_window_s,
+                          f"0 <= start < end <= targets_start_s ({self.targets_start_s})")
         check_positive(owner, "contact_threshold_fraction", self.contact_threshold_fraction)
         if self.initial_phases not in ("identical", "random"):
             raise invalid(owner, "initial_phases", self.initial_phases, "'identical' or 'random'")
@@ -115,7 +151,8 @@ class ControllerParams:
         return self.alpha is None
 
     def force_scale(self, masses: str, g: float = 9.81) -> float:
-        """Factor from ``F_bar`` (N) to the CPG drive ``F_tilde`` for a mass model."""
+        """Factor from ``F_bar`` (N) to the CPG drive ``F_tilde`` for a mass model (for ``standing``:
+        the tripod share, used until the standing window has been measured)."""
         m = mass_model(masses).total_kg
         if self.force_normalisation == "thesis":
             return 0.5 / (THESIS_FORCE_DIVISOR_KG * m / THESIS_SCENE_KG)
@@ -133,6 +170,10 @@ def preset(name: str, alpha: float | None = None) -> ControllerParams:
     ``corrected``: the fixes of IMPLEMENTATION_NOTES §6, each a field: the trained kernel (bug 2),
     the intended forward-model polarity (bug 3), random initial phases (bug 5), tripod-share force
     normalisation (bug 13), and the corrected network (metric trajectories, centres over one period, bug 6).
+    ``selforg``: the corrected preset plus what PROTOTYPE_FINDINGS found made a gait lock: MI 0.05,
+    straight-line stance strokes (duty 0.70), the hold point aligned to late stance, each leg's force
+    divided by its own standing load, the touch-down gate (hold + reset) and a fixed alpha of 0.05
+    (pass ``alpha`` to change it; the simulator should use compliant joints, ``Actuation(mode="spring")``).
     """
     base = ControllerParams(alpha=alpha)
     if name == "thesis":
@@ -141,7 +182,10 @@ def preset(name: str, alpha: float | None = None) -> ControllerParams:
         return replace(base, network="corrected", online_kernel="trained",
                        forward_model=ForwardModelParams(polarity="intended"), initial_phases="random",
                        force_normalisation="tripod")
-    raise invalid("preset", "name", name, "'thesis' or 'corrected'")
+    if name == "selforg":
+        return replace(preset("corrected", alpha=0.05 if alpha is None else alpha), network="aligned", mi=0.05,
+                       force_normalisation="standing", gate="hold+reset", trajectory="straight")
+    raise invalid("preset", "name", name, "'thesis', 'corrected' or 'selforg'")
 
 
 @dataclass
@@ -155,6 +199,9 @@ class ControllerState:
     k_slow: np.ndarray  # (6,)
     alpha: np.ndarray  # (6,)
     force_buffer: np.ndarray  # (6, window) raw (noisy) forces, newest last
+    hold_time: np.ndarray  # (6,) s the gate has held the CPG
+    stand_sum: np.ndarray  # (6,) summed F_bar in the standing window
+    stand_n: int = 0
 
 
 @dataclass(frozen=True)
@@ -186,9 +233,14 @@ class Controller:
         from medaextra.premotor import shipped_network
 
         self.params = params
-        self.network = network or shipped_network(params.network)
+        self.network = network or (aligned_network(params) if params.network == "aligned"
+                                   else shipped_network(params.network))
         self.cpg = CPGParams(mi=params.mi)
-        self.scale = params.force_scale(masses)
+        self.masses = masses
+        self.scale = np.full(6, params.force_scale(masses))
+        labels = self.network.predict(np.swapaxes(self.network.centers, 0, 1))[..., 3]  # (N, 6) at the centres
+        self.duty = (labels > 0.5).mean(axis=0)
+        self.start_state = self.network.centers[:, 0].copy()  # phase 0: touch-down in the corrected trajectories
         self.threshold_n = params.contact_threshold_n(masses)
         self.denominators = (np.asarray(params.online_sigma, float) if params.online_kernel == "sigma" else None)
         self.state: ControllerState | None = None
@@ -197,6 +249,8 @@ class Controller:
         """Initial state: CPGs at (0, 0) or at random phases of their limit cycle; alpha 0."""
         from medaextra.rbf import limit_cycle
 
+        self.scale = np.full(6, self.params.force_scale(self.masses))
+        self._stand_done = False
         if self.params.initial_phases == "identical":
             o = np.zeros((6, 2))
         else:
@@ -204,7 +258,8 @@ class Controller:
             o = orbit[1 + (rng.uniform(0.0, 1.0, 6) * per).astype(int)].copy()
         z = np.zeros(6)
         self.state = ControllerState(o=o, a=np.zeros((6, 2)), lp=z.copy(), k_fast=z.copy(), k_slow=z.copy(),
-                                     alpha=z.copy(), force_buffer=np.zeros((6, self.params.force_window)))
+                                     alpha=z.copy(), force_buffer=np.zeros((6, self.params.force_window)),
+                                     hold_time=z.copy(), stand_sum=z.copy())
         return self.state
 
     def step(self, force_raw: np.ndarray, t: float, noise: np.ndarray) -> StepOutput:
@@ -218,12 +273,24 @@ def controller_step(state: ControllerState, force_raw: np.ndarray, t: float, noi
     """The per-leg step of IMPLEMENTATION_NOTES §4.3 for all six legs (a new state is returned)."""
     p = ctl.params
     buf = np.roll(state.force_buffer, -1, axis=1)
-    buf[:, -1] = np.asarray(force_raw, float) + noise
+    raw = np.asarray(force_raw, float) + noise
+    buf[:, -1] = raw
     f_bar = buf.mean(axis=1)
+    stand_sum, stand_n = state.stand_sum, state.stand_n
+    if p.force_normalisation == "standing":
+        lo, hi = p.stand_window_s
+        if lo <= t < hi:
+            stand_sum, stand_n = stand_sum + f_bar, stand_n + 1
+        elif t >= hi and stand_n and not getattr(ctl, "_stand_done", False):
+            ctl.scale = 1.0 / np.maximum(stand_sum / stand_n, 1e-3 / ctl.scale)
+            ctl._stand_done = True
     f_tilde = f_bar * ctl.scale
     feedback = np.stack([-state.alpha * f_tilde * np.cos(state.a[:, 0]),
                          -state.alpha * f_tilde * np.sin(state.a[:, 1])], axis=1)
     o, a = so2_step(state.o, ctl.cpg, feedback)
+    hold_time = state.hold_time
+    if p.gate != "none" and t > p.targets_start_s:
+        o, a, hold_time = _gate(state, o, a, raw > ctl.threshold_n, ctl)
     out = ctl.network.predict(o, ctl.denominators)  # (6, 4)
     lp, g = forward_model_step(state.lp, out[:, 3], p.forward_model)
     contact = (f_bar > ctl.threshold_n).astype(float)
@@ -234,6 +301,47 @@ def controller_step(state: ControllerState, force_raw: np.ndarray, t: float, noi
             kf, ks, alpha = dual_rate_step(kf, ks, err, p.learner)
         else:
             alpha = np.full(6, float(p.alpha))
-    new = ControllerState(o=o, a=a, lp=lp, k_fast=kf, k_slow=ks, alpha=alpha, force_buffer=buf)
+    new = ControllerState(o=o, a=a, lp=lp, k_fast=kf, k_slow=ks, alpha=alpha, force_buffer=buf,
+                          hold_time=hold_time, stand_sum=stand_sum, stand_n=stand_n)
     return new, StepOutput(targets=out[:, :3], fp=out[:, 3], predicted=g, contact=contact, error=err,
                            force_bar=f_bar, force_tilde=f_tilde, feedback=feedback)
+
+
+def _gate(state: ControllerState, o: np.ndarray, a: np.ndarray, touch: np.ndarray, ctl: Controller):
+    """The touch-down gate (see :class:`ControllerParams`), per leg; returns (o, a, hold_time)."""
+    p = ctl.params
+    phase_prev = ctl.network.phase(state.o)
+    phase_new = ctl.network.phase(o)
+    late_swing = phase_prev >= ctl.duty + 0.5 * (1.0 - ctl.duty)
+    hold_time = np.zeros(6)
+    if "hold" in p.gate:
+        entering = late_swing & (phase_new < ctl.duty) & (phase_new < phase_prev)
+        hold = entering & ~touch & (state.hold_time < p.gate_timeout_s)
+        o = np.where(hold[:, None], state.o, o)
+        a = np.where(hold[:, None], state.a, a)
+        hold_time = np.where(hold, state.hold_time + p.control_dt_s, 0.0)
+    if "reset" in p.gate:
+        reset = late_swing & touch
+        o = np.where(reset[:, None], ctl.start_state, o)
+        a = np.where(reset[:, None], np.arctanh(np.clip(ctl.start_state, -0.999999, 0.999999)), a)
+        hold_time = np.where(reset, 0.0, hold_time)
+    return o, a, hold_time
+
+
+def aligned_network(params: ControllerParams, recording=None) -> PremotorNetwork:
+    """The corrected trajectories trained (closed form) at ``params.mi``, each leg's centres shifted so
+    the hold point ``params.hold_angle_deg`` sits ``params.hold_lead`` cycles before its lift-off."""
+    from medaextra.footloops import analyse_recording
+    from medaextra.premotor import train
+    from medaextra.rbf import phase_offset_for
+    from medaextra.trajectories import metric_trajectories
+
+    if params.trajectory == "straight":
+        from medaextra.trajectories import straight_line_trajectories
+
+        traj = straight_line_trajectories()
+    else:
+        traj = metric_trajectories((recording or analyse_recording()).loops)
+    offsets = [phase_offset_for(params.hold_angle_deg, float(d) - params.hold_lead, params.mi)
+               for d in traj.duty_factor]
+    return train(traj, centers="uniform", mi=params.mi, phase_offset=offsets, preset="aligned").closed

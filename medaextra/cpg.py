@@ -134,3 +134,26 @@ def period(mi: float | None = None, params: CPGParams | None = None, transient: 
         raise ValueError(f"CPGParams.mi = {params.mi!r}: fewer than 3 cycles found; increase cycles")
     frac = up + o1[up] / (o1[up] - o1[up + 1])
     return float((frac[-1] - frac[0]) / (len(frac) - 1))
+
+
+def hold_point(load: float, params: CPGParams | None = None, steps: int = 4000) -> float | None:
+    """Angle (deg, ``atan2(o2, o1)``) at which a constantly loaded unit stops, or None if it keeps cycling.
+
+    The feedback is the lab's ``S1 = -load cos(a1)``, ``S2 = -load sin(a2)`` (``load = alpha * F_tilde``)
+    with the previous pre-activations, as in :mod:`medaextra.controller`.
+    """
+    params = params or CPGParams()
+    o = np.array([0.0, 0.2])
+    a = np.zeros(2)
+    for _ in range(steps):
+        fb = np.array([-load * np.cos(a[0]), -load * np.sin(a[1])])
+        o_next, a = so2_step(o, params, fb)
+        o = o_next
+    o_more = o
+    a_more = a
+    for _ in range(50):
+        fb = np.array([-load * np.cos(a_more[0]), -load * np.sin(a_more[1])])
+        o_more, a_more = so2_step(o_more, params, fb)
+    if np.linalg.norm(o_more - o) > 1e-6:
+        return None
+    return float(np.degrees(np.arctan2(o[1], o[0])))

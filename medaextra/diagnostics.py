@@ -237,6 +237,15 @@ class Walk:
         """Forward speed in body lengths per second."""
         return self.forward_m / self.t[-1] / body_length_m
 
+    def cost_of_transport(self, mass_kg: float) -> float | None:
+        """Mechanical cost of transport, mean(sum |tau qd|) / (m g v), with qd from the angle differences."""
+        from medaextra.records import cost_of_transport
+
+        dt = self.t[1] - self.t[0]
+        qd = np.diff(self.q, axis=0) / dt
+        power = np.abs(self.tau[1:] * qd).sum(axis=(1, 2))
+        return cost_of_transport(power, mass_kg, self.forward_m / self.t[-1])
+
 
 def open_loop_walk(traj: JointTrajectory, period_s: float, seconds: float,
                    offsets=TRIPOD_OFFSETS, params: SimParams | None = None, settle_s: float = 0.5,

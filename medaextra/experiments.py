@@ -176,25 +176,10 @@ class Sweep:
 
 
 def network_phase(o: np.ndarray, centers: np.ndarray) -> np.ndarray:
-    """Target phase (cycles, [0, 1)) the network associates with CPG states, by angle.
-
-    Parameters
-    ----------
-    o : array, shape (..., 6, 2)
-    centers : array, shape (6, N, 2), consecutive in time (centre k <-> target sample k)
-    """
-    n = centers.shape[1]
-    ang_c = np.unwrap(np.arctan2(centers[..., 1], centers[..., 0]), axis=-1)  # (6, N), monotonic
-    direction = np.sign(ang_c[:, -1] - ang_c[:, 0])  # (6,)
-    ang = np.arctan2(o[..., 1], o[..., 0])
-    out = np.empty(ang.shape)
-    for i in range(centers.shape[0]):
-        a = direction[i] * ang_c[i]  # increasing
-        xp = np.r_[a, a[0] + 2 * np.pi]  # close the cycle: after centre N-1 comes centre 0
-        fp = np.arange(n + 1, dtype=float)
-        x = a[0] + np.mod(direction[i] * ang[..., i] - a[0], 2 * np.pi)
-        out[..., i] = np.interp(x, xp, fp) / n
-    return np.mod(out, 1.0)
+    """Target phase (cycles) the network with these ``centers`` (6, N, 2) associates with CPG states
+    ``o`` (..., 6, 2); see :meth:`medaextra.premotor.PremotorNetwork.phase`."""
+    net = PremotorNetwork(np.asarray(centers, float), np.zeros(np.shape(centers)[:2] + (4,)))
+    return net.phase(o)
 
 
 def _network_for(params: SweepParams, mi: float, traj: JointTrajectory, base: Training) -> PremotorNetwork:
@@ -304,7 +289,7 @@ def walk(params, seconds: float = 60.0, seed: int = 0, sim: SimParams | None = N
     dt = sp.control_dt_s
     n = int(round(seconds / dt))
     keys = ("cpg", "targets", "q", "force", "force_bar", "contact", "predicted", "error", "k_fast", "k_slow",
-            "alpha", "fp", "base_pos", "rpy")
+            "alpha", "fp", "base_pos", "rpy", "power")
     buf = {k: [] for k in keys}
     shots = {}
     shot_ticks = {int(round(ts / dt)): ts for ts in snapshots_at}
@@ -326,7 +311,8 @@ def walk(params, seconds: float = 60.0, seed: int = 0, sim: SimParams | None = N
             for key, val in (("cpg", st.o), ("targets", out.targets), ("q", obs.q), ("force", obs.foot_force),
                              ("force_bar", out.force_bar), ("contact", out.contact), ("predicted", out.predicted),
                              ("error", out.error), ("k_fast", st.k_fast), ("k_slow", st.k_slow),
-                             ("alpha", st.alpha), ("fp", out.fp), ("base_pos", obs.base_pos), ("rpy", obs.rpy)):
+                             ("alpha", st.alpha), ("fp", out.fp), ("base_pos", obs.base_pos), ("rpy", obs.rpy),
+                             ("power", np.abs(obs.tau * obs.qd).sum())):
                 buf[key].append(np.array(val, copy=True))
             if k + 1 in shot_ticks:
                 shots[shot_ticks[k + 1]] = simulator.snapshot(**VIEWS[snapshot_view])
@@ -334,7 +320,7 @@ def walk(params, seconds: float = 60.0, seed: int = 0, sim: SimParams | None = N
                 failure = obs.failure
                 break
     m = len(buf["cpg"])
-    record = WalkRecord(t=np.arange(1, m + 1) * dt, failure=failure, label=label,
+    record = WalkRecord(t=np.arange(1, m + 1) * dt, failure=failure, label=label, mass_kg=ctl_mass(sp),
                         **{k: np.array(v) for k, v in buf.items()})
     return (record, shots) if snapshots_at else record
 
@@ -373,3 +359,10 @@ def walk_benchmark(params, seconds: float = 60.0, seed: int = 0, sim: SimParams 
         t_bare = time.perf_counter() - t0
     return {"simulated_s": float(record.t[-1]), "walk_wall_s": t_walk, "bare_wall_s": t_bare,
             "ratio_bare_over_walk": t_bare / t_walk, "real_time_factor": float(record.t[-1]) / t_walk}
+
+
+def ctl_mass(sim: SimParams) -> float:
+    """Total mass of the simulated robot, kg."""
+    from medaextra.morphology import mass_model
+
+    return mass_model(sim.masses).total_kg

@@ -179,3 +179,47 @@ def plot_paths(records: dict) -> Figure:
     ax.set_ylabel("y [m]")
     ax.legend(fontsize=7)
     return fig
+
+
+def plot_relative_phases(results: dict, legs: tuple[str, ...] = ("LF", "RH")) -> Figure:
+    """Relative lift-off phase (cycles, against LH) per reference cycle, one line per seed; one column
+    per condition (``results``: {name: SelforgResult}), one row per leg."""
+    fig, axes = plt.subplots(len(legs), len(results), figsize=(3.3 * len(results), 2.3 * len(legs) + 0.3),
+                             sharex=True, sharey=True, constrained_layout=True, squeeze=False)
+    for c, (name, res) in enumerate(results.items()):
+        for r, leg in enumerate(legs):
+            ax = axes[r, c]
+            i = LEGS.index(leg)
+            for k, s in enumerate(res.seeds):
+                ph = np.asarray(s["phases"], float)
+                if len(ph):
+                    ax.plot(np.arange(len(ph)), ph[:, i], ".", ms=2.5, color=plt.cm.tab10(k % 10))
+            ax.set_ylim(0, 1)
+            if r == 0:
+                ax.set_title(name, fontsize=9)
+            if c == 0:
+                ax.set_ylabel(f"{leg} phase vs LH")
+            if r == len(legs) - 1:
+                ax.set_xlabel("cycle after feedback onset")
+    return fig
+
+
+def plot_convergence(results: dict) -> Figure:
+    """Convergence cycle of the locked seeds per condition (a strip plot; unlocked seeds at the top)."""
+    fig, ax = plt.subplots(figsize=(6.5, 2.8), constrained_layout=True)
+    names = list(results)
+    top = 1
+    for s_list in results.values():
+        top = max([top] + [s["convergence_cycles"] or 0 for s in s_list.seeds])
+    for k, name in enumerate(names):
+        vals = [s["convergence_cycles"] for s in results[name].seeds]
+        locked = [v for v in vals if v is not None]
+        ax.plot(np.full(len(locked), k) + np.linspace(-0.15, 0.15, max(len(locked), 1))[:len(locked)], locked, "o",
+                color="k", ms=4)
+        n_un = sum(v is None for v in vals)
+        if n_un:
+            ax.plot([k], [top * 1.15 + 1], "x", color="#d62728", ms=7)
+            ax.text(k + 0.08, top * 1.15 + 1, f"{n_un} not locked", fontsize=7, va="center", color="#d62728")
+    ax.set_xticks(range(len(names)), names, fontsize=8)
+    ax.set_ylabel("convergence [cycles after onset]")
+    return fig

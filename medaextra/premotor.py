@@ -69,6 +69,23 @@ class PremotorNetwork:
         if not (np.all(np.isfinite(c)) and np.all(np.isfinite(w))):
             raise invalid("PremotorNetwork", "weights", "non-finite values", "finite centres and weights")
 
+    def phase(self, o: np.ndarray) -> np.ndarray:
+        """Target phase (cycles, [0, 1)) the network associates with CPG states ``o`` (..., 6, 2), by
+        locating the CPG angle between its centres' angles (centre k stands for sample k)."""
+        c = self.centers
+        n = c.shape[1]
+        ang_c = np.unwrap(np.arctan2(c[..., 1], c[..., 0]), axis=-1)
+        direction = np.sign(ang_c[:, -1] - ang_c[:, 0])
+        ang = np.arctan2(o[..., 1], o[..., 0])
+        out = np.empty(ang.shape)
+        fp = np.arange(n + 1, dtype=float)
+        for i in range(c.shape[0]):
+            a = direction[i] * ang_c[i]
+            xp = np.r_[a, a[0] + 2 * np.pi]
+            x = a[0] + np.mod(direction[i] * ang[..., i] - a[0], 2 * np.pi)
+            out[..., i] = np.interp(x, xp, fp) / n
+        return np.mod(out, 1.0)
+
     def predict(self, o: np.ndarray, denominators: np.ndarray | None = None) -> np.ndarray:
         """Outputs for CPG states ``o`` of shape (..., 6, 2): shape (..., 6, 4).
 
@@ -198,8 +215,9 @@ def train(traj: JointTrajectory, centers: str = "thesis", mi: float = 0.1, windo
         Operating MI of the CPG the centres come from.
     window : ``"best"`` or int
         Thesis centres only: the window start (the original used 8).
-    phase_offset : float
-        Uniform centres only: cycles by which the centres are shifted along the limit cycle.
+    phase_offset : float or sequence of 6 floats
+        Uniform centres only: cycles by which the centres are shifted along the limit cycle (per leg
+        when a sequence is given).
     """
     p = params or RBFParams()
     if traj.n != p.n_kernels:
@@ -222,17 +240,21 @@ def train(traj: JointTrajectory, centers: str = "thesis", mi: float = 0.1, windo
         if window != "best":
             raise invalid("train", "window", window, "'best' (windows belong to the thesis centres)")
         window = None
-        c = rbf.uniform_centers(mi, p.n_kernels, phase_offset)
-    K = rbf.kernels(c, c, p)  # (40, 40), shared by all legs
+        offsets = np.broadcast_to(np.asarray(phase_offset, float), (6,))
+        if np.all(offsets == offsets[0]):
+            c = rbf.uniform_centers(mi, p.n_kernels, float(offsets[0]))
+        else:  # one centre set per leg
+            c = np.stack([rbf.uniform_centers(mi, p.n_kernels, float(f)) for f in offsets])
+    centers6 = np.broadcast_to(c, (6,) + c.shape[-2:]).copy()
+    Kb = rbf.kernels(centers6, centers6, p)  # (6, 40, 40)
     T = np.moveaxis(targets, 0, 1)  # (6, 40, 4)
-    Kb = np.broadcast_to(K, (6,) + K.shape)
     res = rbf.delta_rule(Kb, T, p)
     w_closed = rbf.closed_form(Kb, T, p)
     wall = time.perf_counter() - t0
-    centers6 = np.broadcast_to(c, (6,) + c.shape).copy()
-    meta = {"mi": mi, "centers": centers, "window": window, "phase_offset": phase_offset if centers == "uniform" else None,
+    meta = {"mi": mi, "centers": centers, "window": window,
+            "phase_offset": (np.asarray(phase_offset, float).tolist() if centers == "uniform" else None),
             "preset": preset or traj.preset, "trajectories": traj.preset, "source": traj.source,
-            "training_sha256": _sha256(c, targets, extra=json.dumps(asdict(p), sort_keys=True))}
+            "training_sha256": _sha256(centers6, targets, extra=json.dumps(asdict(p), sort_keys=True))}
     return Training(
         delta=PremotorNetwork(centers6, res.weights, p, {**meta, "method": "delta"}),
         closed=PremotorNetwork(centers6, w_closed, p, {**meta, "method": "closed"}),

@@ -327,3 +327,20 @@ def uniform_centers(mi: float = 0.1, n: int = 40, phase_offset: float = 0.0, cpg
     th = np.interp(t, steps, theta)
     r = np.interp(t, steps, radius)
     return np.stack([r * np.cos(th), r * np.sin(th)], axis=1)
+
+
+def phase_offset_for(angle_deg: float, phase: float, mi: float = 0.1, cpg: CPGParams | None = None) -> float:
+    """The ``phase_offset`` of :func:`uniform_centers` that puts the CPG angle ``angle_deg``
+    (``atan2(o2, o1)``) at target phase ``phase`` (cycles): e.g. the feedback's hold point at late stance."""
+    o, per, t0 = limit_cycle(mi, cpg)
+    theta = np.unwrap(np.arctan2(o[:, 1], o[:, 0]))
+    steps = np.arange(len(o), dtype=float)
+    th0 = np.interp(t0, steps, theta)
+    direction = np.sign(theta[-1] - theta[0])
+    # first time after t0 at which the angle reaches angle_deg (mod 360), as a fraction of the period
+    target = np.radians(angle_deg)
+    delta = np.mod(direction * (target - th0), 2 * np.pi)
+    t_hit = np.interp(th0 + direction * delta, theta if direction > 0 else theta[::-1],
+                      steps if direction > 0 else steps[::-1])
+    frac = (t_hit - t0) / per
+    return float(np.mod(frac - phase, 1.0))

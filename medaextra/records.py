@@ -32,8 +32,10 @@ class WalkRecord:
     k_fast, k_slow, alpha : (m, 6)
     fp : (m, 6) the network's FP output
     base_pos : (m, 3) m; rpy : (m, 3) rad
+    power : (m,) mechanical joint power sum |tau * qd| over the 18 joints, W
     failure : str or None (the simulator's failure report, if any)
     label : str
+    mass_kg : float (for the cost of transport)
     """
 
     t: np.ndarray
@@ -52,7 +54,9 @@ class WalkRecord:
     base_pos: np.ndarray
     rpy: np.ndarray
     failure: str | None
+    power: np.ndarray | None = None
     label: str = ""
+    mass_kg: float = 18.0242
 
     @property
     def fell(self) -> bool:
@@ -87,6 +91,7 @@ class WalkRecord:
             "contact_fraction": [round(float(v), 4) for v in self.contact.mean(axis=0)],
             "touchdowns": [int(v) for v in touchdowns(self.contact)],
             "duration_s": float(duration),
+            "cost_of_transport": cost_of_transport(self.power, self.mass_kg, fwd) if self.power is not None else None,
         }
 
     def phase_coherence(self, t0: float, t1: float, reference: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -129,3 +134,10 @@ def touchdowns(contact: np.ndarray) -> np.ndarray:
     """Rising edges of a 0/1 contact series per leg, shape (6,)."""
     c = np.asarray(contact, float)
     return (np.diff(c, axis=0) > 0).sum(axis=0)
+
+
+def cost_of_transport(power: np.ndarray, mass_kg: float, speed_m_s: float, g: float = 9.81) -> float | None:
+    """Mechanical cost of transport, mean(sum |tau qd|) / (m g v); None when the robot does not advance."""
+    if speed_m_s <= 1e-6:
+        return None
+    return float(np.mean(power) / (mass_kg * g * speed_m_s))

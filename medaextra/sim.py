@@ -67,19 +67,31 @@ def import_pybullet():
 class Actuation:
     """Joint position servo, as CoppeliaSim's built-in P controller of the scene (§2.4).
 
-    The servo commands a joint velocity ``position_rate_per_s * (q* - q)`` (plus the target's feed-forward
-    velocity when given), clipped to ``max_velocity_rad_s``, with at most ``max_torque_nm``. In
-    pybullet's motor this is ``positionGain = position_rate_per_s * physics_dt`` with
-    ``velocityGain = 1``.
+    ``mode="position"`` (default): the servo commands a joint velocity ``position_rate_per_s * (q* - q)``
+    (plus the target's feed-forward velocity when given), clipped to ``max_velocity_rad_s``, with at
+    most ``max_torque_nm``. In pybullet's motor this is ``positionGain = position_rate_per_s *
+    physics_dt`` with ``velocityGain = 1``.
+
+    ``mode="spring"``: a compliant joint (PROTOTYPE_FINDINGS round 3, "spring + implicit damper"): an
+    explicit spring torque ``spring_nm_per_rad * (q* - q)``, clipped to ``max_torque_nm``, applied at
+    every physics substep, plus pybullet's implicit velocity motor tracking the feed-forward velocity
+    with at most ``damper_nm`` (an unconditionally stable damper). Both gains are given for the 18 kg
+    scene and scale with the robot's mass.
     """
 
     max_torque_nm: float = 30.0  # §2.4: the Lua script sets 30 N m on all 18 joints
     max_velocity_rad_s: float = 8.727  # §2.4: 500 deg/s (the FL1 100 deg/s outlier, bug 17, is not copied)
     position_rate_per_s: float = 50.0  # §2.4: P = 0.1 per 2 ms engine step -> 50 s^-1 x error
+    mode: str = "position"
+    spring_nm_per_rad: float = 200.0  # PROTOTYPE_FINDINGS round 3: Kp 200 N m/rad on 18 kg
+    damper_nm: float = 2.0  # PROTOTYPE_FINDINGS round 3: velocity-motor force cap 2 N m on 18 kg
 
     def __post_init__(self) -> None:
-        for name in ("max_torque_nm", "max_velocity_rad_s", "position_rate_per_s"):
+        for name in ("max_torque_nm", "max_velocity_rad_s", "position_rate_per_s", "spring_nm_per_rad",
+                     "damper_nm"):
             check_positive("Actuation", name, getattr(self, name))
+        if self.mode not in ("position", "spring"):
+            raise invalid("Actuation", "mode", self.mode, "'position' or 'spring'")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -312,6 +324,10 @@ class Simulator:
         self.weight_n = self.masses.total_kg * p.gravity_m_s2
         self.contact_threshold_n = p.contact_threshold_fraction * self.weight_n
         self._pos_gain = p.actuation.position_rate_per_s * p.physics_dt_s
+        mass_ratio = self.masses.total_kg / 18.0242  # the spring and damper are given for the 18 kg scene
+        self._spring = p.actuation.spring_nm_per_rad * mass_ratio
+        self._damper = p.actuation.damper_nm * mass_ratio
+        self._tau_max = p.actuation.max_torque_nm
 
     def base_height_for(self, pose: np.ndarray) -> float:
         """Body-axis height that puts the lowest foot of ``pose`` ``release_clearance_m`` above the floor."""
@@ -342,6 +358,10 @@ class Simulator:
     def _send(self, targets: np.ndarray, velocities: np.ndarray | None) -> None:
         pb, a = self._pb, self.params.actuation
         vel = np.zeros(18) if velocities is None else np.asarray(velocities, float).ravel()
+        if a.mode == "spring":
+            self._call(pb.setJointMotorControlArray, self.robot, self._joint_list, pb.VELOCITY_CONTROL,
+                       targetVelocities=[float(v) for v in vel], forces=[self._damper] * 18)
+            return
         for jid, q, v in zip(self._joint_list, targets.ravel(), vel):
             self._call(pb.setJointMotorControl2, self.robot, jid, pb.POSITION_CONTROL,
                        targetPosition=float(q), targetVelocity=float(v), force=a.max_torque_nm,
@@ -370,7 +390,10 @@ class Simulator:
         pb = self._pb
         force = np.zeros(6)
         slot = self._foot_slot
+        spring = self.params.actuation.mode == "spring"
         for _ in range(self.params.substeps):
+            if spring:
+                self._apply_spring()
             self._call(pb.stepSimulation)
             for c in self._call(pb.getContactPoints, bodyA=self.robot, bodyB=self.ground):
                 i = slot.get(c[3])
@@ -379,6 +402,14 @@ class Simulator:
         self._force = force / self.params.substeps
         self.tick += 1
         return self._observe()
+
+    def _apply_spring(self) -> None:
+        pb = self._pb
+        states = self._call(pb.getJointStates, self.robot, self._joint_list)
+        q = np.fromiter((st[0] for st in states), float, 18)
+        tau = np.clip(self._spring * (self.targets.ravel() - q), -self._tau_max, self._tau_max)
+        self._call(pb.setJointMotorControlArray, self.robot, self._joint_list, pb.TORQUE_CONTROL,
+                   forces=[float(v) for v in tau])
 
     def step_bare(self, n_ticks: int) -> None:
         """Advance ``n_ticks`` ticks with the current targets and no sensing (benchmark baseline)."""

@@ -359,3 +359,27 @@ def thesis_trajectories(thesis_loops: dict[str, FootLoop], geometry: RobotGeomet
                            source=thesis_loops[RIGHT_LEGS[0]].source)
     return traj, rec
 
+
+
+def straight_line_trajectories(duty: float = 0.70, stride_m: float = 0.12, lift_m: float = 0.05, n: int = 40,
+                               geometry: RobotGeometry | None = None) -> JointTrajectory:
+    """A simple step cycle for every leg (PROTOTYPE_FINDINGS round 2): stance moves the foot on a straight
+    body-frame line from AEP = neutral + stride/2 to PEP = neutral - stride/2 at ground height; swing
+    returns it with a cosine profile in x and a ``sin(pi s)`` lift. Phase 0 is touch-down."""
+    if not 0.05 < duty < 0.95:
+        raise invalid("straight_line_trajectories", "duty", duty, "in (0.05, 0.95)")
+    check_positive("straight_line_trajectories", "stride_m", stride_m)
+    neutral = neutral_feet(geometry)
+    phase = np.arange(n) / n
+    stance = phase < duty
+    s_st = np.clip(phase / duty, 0.0, 1.0)
+    s_sw = np.clip((phase - duty) / (1.0 - duty), 0.0, 1.0)
+    dx = np.where(stance, 0.5 - s_st, -0.5 + 0.5 * (1.0 - np.cos(np.pi * s_sw))) * stride_m
+    dz = np.where(stance, 0.0, lift_m * np.sin(np.pi * s_sw))
+    feet = np.repeat(neutral[None], n, axis=0)
+    feet[..., 0] += dx[:, None]
+    feet[..., 2] += dz[:, None]
+    sol = inverse(feet, geometry, on_limit="clip")
+    return JointTrajectory(phase=phase, feet=feet, angles=sol.angles, stance=np.repeat(stance[:, None], 6, axis=1),
+                           clipped=sol.clipped, period_s=np.full(6, np.nan), preset="straight-line",
+                           source="generated (no data)")

@@ -129,3 +129,14 @@ def test_walk_json_and_csv(capsys, tmp_path):
     assert header.startswith("t,contact_RF,force_RF,alpha_RF,o1_RF,o2_RF")
     assert cli.main(["walk", "--alpha", "strong", "--seconds", "1", "--quiet"]) == 2
     assert "--alpha = 'strong' is invalid" in capsys.readouterr().err
+
+
+def test_selforg_json(capsys):
+    assert cli.main(["selforg", "--seeds", "2", "--alpha", "0", "--seconds", "6", "--no-cache", "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert [s["seed"] for s in res["seeds"]] == [1, 2]
+    for key in ("seed", "locked", "gait_class", "convergence_cycles", "convergence_s", "speed_bl_s", "fell"):
+        assert key in res["seeds"][0]
+    for key in ("fraction_locked", "majority_class", "majority_fraction"):
+        assert key in res
+    assert cli.main(["selforg", "--seeds", "0"]) == 2

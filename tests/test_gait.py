@@ -1,0 +1,79 @@
+import numpy as np
+import pytest
+
+from medaextra import gait as G
+
+TRIPOD = G.TEMPLATES["tripod"]
+WAVE = G.TEMPLATES["wave"]
+
+
+def test_debounce_removes_short_gaps_and_blips():
+    c = np.array([1, 1, 1, 0, 1, 1, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1], bool)[:, None].repeat(6, 1)
+    d = G.debounce(c, min_on=2, min_off=2)[:, 0]
+    assert d[3]  # one-tick gap filled
+    assert not d[10]  # one-tick blip removed
+    assert d[:7].all() and not d[7:14].any()
+
+
+def test_event_phases_of_a_known_tripod():
+    c, t = G.synthetic_contact(TRIPOD, period_s=0.45, duty=0.6, seconds=20.0)
+    a = G.analyse(c, t)
+    assert a.locked and a.convergence_cycle == 0
+    np.testing.assert_allclose(a.mean_phases, TRIPOD, atol=0.03)
+    np.testing.assert_allclose(a.periods, 0.45, atol=0.011)
+    np.testing.assert_allclose(a.duty, 0.6, atol=0.02)
+    assert a.gait_class == "tripod" and a.class_distance < 0.03
+
+
+def test_wave_class_and_direction():
+    c, t = G.synthetic_contact(WAVE, period_s=0.7, duty=0.8, seconds=30.0)
+    a = G.analyse(c, t)
+    assert a.gait_class == "wave" and a.direction == "back-to-front"
+    rev = np.mod(-np.array(WAVE), 1.0)
+    assert G.wave_direction(rev) == "front-to-back"
+
+
+def test_mirror_tetrapod_is_the_same_class():
+    m = G.mirror_phases(np.array(G.TEMPLATES["tetrapod"]))
+    cls, d, tmpl = G.classify(m)
+    assert cls == "tetrapod" and tmpl == "tetrapod-mirror" and d < 1e-9
+
+
+def test_random_phases_are_unclassified_and_jitter_breaks_the_lock():
+    rng = np.random.default_rng(3)
+    cls, d, _ = G.classify(np.r_[rng.uniform(0, 1, 5), 0.0] * 0 + np.array([0.1, 0.3, 0.9, 0.55, 0.75, 0.0]))
+    assert cls == "unclassified" and d > 0.15
+    c, t = G.synthetic_contact(TRIPOD, 0.45, 0.6, 20.0, jitter_s=0.04, rng=rng)
+    assert not G.analyse(c, t).locked
+
+
+def test_convergence_cycle_of_a_pattern_that_locks_late():
+    # drifting phases for 10 s, then a steady tripod
+    c1, t1 = G.synthetic_contact(TRIPOD, 0.45, 0.6, 10.0, jitter_s=0.06, rng=np.random.default_rng(1))
+    c2, t2 = G.synthetic_contact(TRIPOD, 0.45, 0.6, 10.0)
+    c = np.vstack([c1, c2])
+    t = np.r_[t1, t2 + 10.0]
+    a = G.analyse(c, t)
+    assert a.locked
+    assert 10.0 - 10 * 0.45 <= a.starts[a.convergence_cycle] <= 10.0 + 0.5
+    assert a.convergence_s == pytest.approx(a.starts[a.convergence_cycle])
+
+
+def test_emergence_over_seeds():
+    good = G.analyse(*G.synthetic_contact(TRIPOD, 0.45, 0.6, 12.0))
+    bad = G.analyse(*G.synthetic_contact(TRIPOD, 0.45, 0.6, 12.0, jitter_s=0.05))
+    e = G.emergence([good] * 8 + [bad] * 2)
+    assert e["fraction_locked"] == 0.8 and e["majority_class"] == "tripod" and e["majority_fraction"] == 0.8
+
+
+def test_circular_std_values():
+    assert G.circular_std(np.array([0.2, 0.2, 0.2]))[()] == pytest.approx(0.0, abs=1e-6)
+    assert G.circular_std(np.array([0.0, 0.5])) > 5  # opposite phases: R ~ 0
+    assert G.circular_std(np.array([0.0, np.nan])) == np.inf
+
+
+def test_largest_cluster_counts_mirrors():
+    t = np.array(G.TEMPLATES["tetrapod"])
+    vs = [t, G.mirror_phases(t), t + 0.02, np.array([0.1, 0.3, 0.9, 0.55, 0.75, 0.0])]
+    assert sorted(G.largest_cluster(vs)) == [0, 1, 2]
+    assert len(G.largest_cluster(vs, mirror=False)) == 2
