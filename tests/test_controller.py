@@ -88,3 +88,46 @@ def test_params_validation():
         C.ControllerParams(alpha=-0.1)
     with pytest.raises(ValueError, match="preset.name"):
         C.preset("fancy")
+
+
+def test_hold_point_of_a_loaded_unit():
+    from medaextra.cpg import hold_point
+
+    assert hold_point(0.05) is None  # a light load only slows the rhythm
+    assert hold_point(0.12) == pytest.approx(124, abs=1.5)  # PROTOTYPE_FINDINGS: 124 / 130 / 134 deg
+    assert hold_point(0.2) == pytest.approx(130, abs=1.5)
+    assert hold_point(0.3) == pytest.approx(134, abs=1.5)
+
+
+def test_aligned_network_puts_the_hold_point_before_lift_off():
+    p = C.preset("selforg")
+    ctl = C.Controller(p)
+    o = np.tile([np.cos(np.radians(130.0)), np.sin(np.radians(130.0))], (6, 1)) * 0.9
+    ph = ctl.network.phase(o)
+    np.testing.assert_allclose(ph, 0.70 - p.hold_lead, atol=0.03)  # straight-line strokes: duty 0.70
+
+
+def test_standing_normalisation_reads_one_at_the_own_load():
+    p = replace(C.preset("selforg"), alpha=0.0, force_noise_n=0.0)
+    ctl = C.Controller(p)
+    ctl.reset(np.random.default_rng(0))
+    load = np.array([20.0, 40.0, 25.0, 22.0, 41.0, 24.0])
+    out = None
+    for k in range(150):
+        out = ctl.step(load, 0.01 * (k + 1), np.zeros(6))
+    np.testing.assert_allclose(out.force_tilde, 1.0, rtol=1e-9)
+
+
+def test_gate_holds_a_cpg_entering_stance_without_touch_down():
+    p = replace(C.preset("selforg"), gate="hold", alpha=0.0)
+    ctl = C.Controller(p)
+    st = ctl.reset(np.random.default_rng(0))
+    # a state just before touch-down (phase 0.99) on every leg
+    idx = ctl.network.centers.shape[1] - 1
+    st.o = ctl.network.centers[:, idx].copy()
+    o_new = ctl.network.centers[:, 0].copy()  # the next step would be in stance
+    held, _, hold_time = C._gate(st, o_new, o_new, np.zeros(6, bool), ctl)
+    np.testing.assert_array_equal(held, st.o)
+    assert np.all(hold_time == p.control_dt_s)
+    released, _, _ = C._gate(st, o_new, o_new, np.ones(6, bool), ctl)  # touch-down: no hold
+    np.testing.assert_array_equal(released, o_new)

@@ -97,3 +97,11 @@ def test_params_are_validated():
         rbf.uniform_centers(0.1, phase_offset=float("nan"))
     with pytest.raises(ValueError, match="does not oscillate"):
         rbf.uniform_centers(0.0)
+
+
+def test_phase_offset_puts_an_angle_at_a_phase():
+    for angle, phase in ((130.0, 0.6), (-45.0, 0.1)):
+        off = rbf.phase_offset_for(angle, phase)
+        c = rbf.uniform_centers(0.1, phase_offset=off)
+        k = int(round(phase * 40))
+        assert np.degrees(np.arctan2(c[k, 1], c[k, 0])) == pytest.approx(angle, abs=1e-6)

@@ -111,3 +111,17 @@ def test_snapshot_is_an_rgb_picture():
         img = sim.snapshot(width=64, height=48)
     assert img.shape == (48, 64, 3) and img.dtype == np.uint8
     assert img.std() > 5  # not a blank frame
+
+
+def test_compliant_joints_stand_with_symmetric_loads():
+    from medaextra.sim import Actuation
+
+    with Simulator(SimParams(mode="free", actuation=Actuation(mode="spring"))) as sim:
+        for _ in range(200):
+            obs = sim.step()
+    f = obs.foot_force
+    assert f.sum() == pytest.approx(sim.weight_n, rel=0.03)
+    np.testing.assert_allclose(f[:3], f[3:], rtol=0.1)  # left and right share alike (stiff servo: up to 2x)
+    assert 0.12 < obs.base_pos[2] < 0.15
+    with pytest.raises(ValueError, match=r"Actuation\.mode"):
+        Actuation(mode="hydraulic")

@@ -83,3 +83,15 @@ def test_literal_thesis_placement_is_mostly_out_of_reach(recording):
     assert rec.unreachable[:, 0].mean() > 0.5
     with pytest.raises(ValueError, match="placement"):
         T.thesis_recording(recording.thesis_loops, placement="nowhere")
+
+
+def test_straight_line_strokes():
+    tr = T.straight_line_trajectories(duty=0.7, stride_m=0.12, lift_m=0.05)
+    assert tr.duty_factor[0] == pytest.approx(0.7)
+    np.testing.assert_allclose(forward(tr.angles), tr.feet, atol=1e-9)
+    x = tr.feet[:, 0, 0]
+    assert np.ptp(x) == pytest.approx(0.12, abs=1e-3)
+    assert np.ptp(tr.feet[tr.stance[:, 0], 0, 2]) < 1e-12  # stance at ground height
+    assert tr.feet[:, 0, 2].max() - tr.feet[0, 0, 2] == pytest.approx(0.05, abs=2e-3)
+    with pytest.raises(ValueError, match="duty"):
+        T.straight_line_trajectories(duty=1.0)
