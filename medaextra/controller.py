@@ -201,6 +201,7 @@ class ControllerState:
     force_buffer: np.ndarray  # (6, window) raw (noisy) forces, newest last
     hold_time: np.ndarray  # (6,) s the gate has held the CPG
     stand_sum: np.ndarray  # (6,) summed F_bar in the standing window
+    scale: np.ndarray  # (6,) F_bar -> F_tilde (per leg once the standing window has been measured)
     stand_n: int = 0
 
 
@@ -249,8 +250,6 @@ class Controller:
         """Initial state: CPGs at (0, 0) or at random phases of their limit cycle; alpha 0."""
         from medaextra.rbf import limit_cycle
 
-        self.scale = np.full(6, self.params.force_scale(self.masses))
-        self._stand_done = False
         if self.params.initial_phases == "identical":
             o = np.zeros((6, 2))
         else:
@@ -259,7 +258,7 @@ class Controller:
         z = np.zeros(6)
         self.state = ControllerState(o=o, a=np.zeros((6, 2)), lp=z.copy(), k_fast=z.copy(), k_slow=z.copy(),
                                      alpha=z.copy(), force_buffer=np.zeros((6, self.params.force_window)),
-                                     hold_time=z.copy(), stand_sum=z.copy())
+                                     hold_time=z.copy(), stand_sum=z.copy(), scale=self.scale.copy())
         return self.state
 
     def step(self, force_raw: np.ndarray, t: float, noise: np.ndarray) -> StepOutput:
@@ -276,15 +275,15 @@ def controller_step(state: ControllerState, force_raw: np.ndarray, t: float, noi
     raw = np.asarray(force_raw, float) + noise
     buf[:, -1] = raw
     f_bar = buf.mean(axis=1)
-    stand_sum, stand_n = state.stand_sum, state.stand_n
+    stand_sum, stand_n, scale = state.stand_sum, state.stand_n, state.scale
     if p.force_normalisation == "standing":
         lo, hi = p.stand_window_s
         if lo <= t < hi:
             stand_sum, stand_n = stand_sum + f_bar, stand_n + 1
-        elif t >= hi and stand_n and not getattr(ctl, "_stand_done", False):
-            ctl.scale = 1.0 / np.maximum(stand_sum / stand_n, 1e-3 / ctl.scale)
-            ctl._stand_done = True
-    f_tilde = f_bar * ctl.scale
+        elif t >= hi and stand_n:  # the window just closed: each leg's own standing load reads 1
+            scale = 1.0 / np.maximum(stand_sum / stand_n, 1e-3 / ctl.scale)
+            stand_n = 0
+    f_tilde = f_bar * scale
     feedback = np.stack([-state.alpha * f_tilde * np.cos(state.a[:, 0]),
                          -state.alpha * f_tilde * np.sin(state.a[:, 1])], axis=1)
     o, a = so2_step(state.o, ctl.cpg, feedback)
@@ -302,7 +301,7 @@ def controller_step(state: ControllerState, force_raw: np.ndarray, t: float, noi
         else:
             alpha = np.full(6, float(p.alpha))
     new = ControllerState(o=o, a=a, lp=lp, k_fast=kf, k_slow=ks, alpha=alpha, force_buffer=buf,
-                          hold_time=hold_time, stand_sum=stand_sum, stand_n=stand_n)
+                          hold_time=hold_time, stand_sum=stand_sum, scale=scale, stand_n=stand_n)
     return new, StepOutput(targets=out[:, :3], fp=out[:, 3], predicted=g, contact=contact, error=err,
                            force_bar=f_bar, force_tilde=f_tilde, feedback=feedback)
 

@@ -143,17 +143,11 @@ def hold_point(load: float, params: CPGParams | None = None, steps: int = 4000) 
     with the previous pre-activations, as in :mod:`medaextra.controller`.
     """
     params = params or CPGParams()
-    o = np.array([0.0, 0.2])
-    a = np.zeros(2)
-    for _ in range(steps):
-        fb = np.array([-load * np.cos(a[0]), -load * np.sin(a[1])])
-        o_next, a = so2_step(o, params, fb)
-        o = o_next
-    o_more = o
-    a_more = a
-    for _ in range(50):
-        fb = np.array([-load * np.cos(a_more[0]), -load * np.sin(a_more[1])])
-        o_more, a_more = so2_step(o_more, params, fb)
-    if np.linalg.norm(o_more - o) > 1e-6:
+    o, a = np.array([0.0, 0.2]), np.zeros(2)
+    history = []
+    for _ in range(steps + 50):
+        o, a = so2_step(o, params, np.array([-load * np.cos(a[0]), -load * np.sin(a[1])]))
+        history.append(o)
+    if np.linalg.norm(history[-1] - history[steps - 1]) > 1e-6:  # still moving after the transient
         return None
-    return float(np.degrees(np.arctan2(o[1], o[0])))
+    return float(np.degrees(np.arctan2(history[-1][1], history[-1][0])))

@@ -176,10 +176,11 @@ class Sweep:
 
 
 def network_phase(o: np.ndarray, centers: np.ndarray) -> np.ndarray:
-    """Target phase (cycles) the network with these ``centers`` (6, N, 2) associates with CPG states
-    ``o`` (..., 6, 2); see :meth:`medaextra.premotor.PremotorNetwork.phase`."""
-    net = PremotorNetwork(np.asarray(centers, float), np.zeros(np.shape(centers)[:2] + (4,)))
-    return net.phase(o)
+    """Target phase (cycles) of CPG states ``o`` (..., 6, 2) for ``centers`` (6, N, 2); see
+    :func:`medaextra.premotor.centre_phase`."""
+    from medaextra.premotor import centre_phase
+
+    return centre_phase(o, centers)
 
 
 def _network_for(params: SweepParams, mi: float, traj: JointTrajectory, base: Training) -> PremotorNetwork:
@@ -293,7 +294,8 @@ def walk(params, seconds: float = 60.0, seed: int = 0, sim: SimParams | None = N
     buf = {k: [] for k in keys}
     shots = {}
     shot_ticks = {int(round(ts / dt)): ts for ts in snapshots_at}
-    lo, hi = RobotGeometry().joint_limits[..., 0], RobotGeometry().joint_limits[..., 1]
+    limits = RobotGeometry().joint_limits
+    lo, hi = limits[..., 0], limits[..., 1]
     ticks = range(n)
     if progress:
         from tqdm import tqdm

@@ -70,21 +70,9 @@ class PremotorNetwork:
             raise invalid("PremotorNetwork", "weights", "non-finite values", "finite centres and weights")
 
     def phase(self, o: np.ndarray) -> np.ndarray:
-        """Target phase (cycles, [0, 1)) the network associates with CPG states ``o`` (..., 6, 2), by
-        locating the CPG angle between its centres' angles (centre k stands for sample k)."""
-        c = self.centers
-        n = c.shape[1]
-        ang_c = np.unwrap(np.arctan2(c[..., 1], c[..., 0]), axis=-1)
-        direction = np.sign(ang_c[:, -1] - ang_c[:, 0])
-        ang = np.arctan2(o[..., 1], o[..., 0])
-        out = np.empty(ang.shape)
-        fp = np.arange(n + 1, dtype=float)
-        for i in range(c.shape[0]):
-            a = direction[i] * ang_c[i]
-            xp = np.r_[a, a[0] + 2 * np.pi]
-            x = a[0] + np.mod(direction[i] * ang[..., i] - a[0], 2 * np.pi)
-            out[..., i] = np.interp(x, xp, fp) / n
-        return np.mod(out, 1.0)
+        """Target phase (cycles, [0, 1)) the network associates with CPG states ``o`` (..., 6, 2);
+        see :func:`centre_phase`."""
+        return centre_phase(o, self.centers)
 
     def predict(self, o: np.ndarray, denominators: np.ndarray | None = None) -> np.ndarray:
         """Outputs for CPG states ``o`` of shape (..., 6, 2): shape (..., 6, 4).
@@ -99,6 +87,25 @@ class PremotorNetwork:
             d2 = ((o[..., None, :] - self.centers) ** 2).sum(axis=-1)  # (..., 6, N)
             phi = np.exp(-d2 / np.asarray(denominators, float)[:, None])
         return np.einsum("...ln,lnk->...lk", phi, self.weights)
+
+
+def centre_phase(o: np.ndarray, centers: np.ndarray) -> np.ndarray:
+    """Target phase (cycles, [0, 1)) of CPG states ``o`` (..., 6, 2) for centres ``centers`` (6, N, 2)
+    laid out in time (centre k stands for sample k): the CPG angle located between the centres' angles."""
+    c = np.asarray(centers, float)
+    n = c.shape[1]
+    ang_c = np.unwrap(np.arctan2(c[..., 1], c[..., 0]), axis=-1)
+    direction = np.sign(ang_c[:, -1] - ang_c[:, 0])
+    o = np.asarray(o, float)
+    ang = np.arctan2(o[..., 1], o[..., 0])
+    out = np.empty(ang.shape)
+    fp = np.arange(n + 1, dtype=float)
+    for i in range(c.shape[0]):
+        a = direction[i] * ang_c[i]
+        xp = np.r_[a, a[0] + 2 * np.pi]  # close the cycle: after centre N-1 comes centre 0
+        x = a[0] + np.mod(direction[i] * ang[..., i] - a[0], 2 * np.pi)
+        out[..., i] = np.interp(x, xp, fp) / n
+    return np.mod(out, 1.0)
 
 
 def training_targets(traj: JointTrajectory) -> np.ndarray:
