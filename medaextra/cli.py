@@ -261,12 +261,21 @@ def _cmd_selforg(args: argparse.Namespace) -> int:
 
     if args.seeds < 1:
         raise ValueError(f"--seeds = {args.seeds} is invalid: must be >= 1")
+    perturbation = tuple((kind, *_parse_leg_at(flag, value)) for kind, flag, values in
+                         (("knock", "--knock", args.knock), ("disable", "--disable", args.disable))
+                         for value in values)
+    overrides = (("neighbour_gain", args.neighbour),) if args.neighbour else ()
     params = selforg.SelforgParams(preset=args.preset, alpha=_parse_alpha(args.alpha), mi=args.mi,
-                                   seconds=args.seconds, events=args.events, compliant=not args.stiff)
+                                   seconds=args.seconds, events=args.events, compliant=not args.stiff,
+                                   perturbation=perturbation, overrides=overrides)
     cache = None if args.no_cache else selforg.default_cache_dir()
     result = selforg.run_seeds(params, range(1, args.seeds + 1), jobs=args.jobs, scheduler=args.dask,
                                cache_dir=cache)
     out = result.to_json()
+    if perturbation:
+        for s, full in zip(out["seeds"], result.seeds):
+            s["recovery"] = full["recovery"]
+            s["speed_after_bl_s"] = full["speed_after_bl_s"]
     if args.json:
         print(json.dumps(out, indent=2))
     else:
@@ -276,6 +285,15 @@ def _cmd_selforg(args: argparse.Namespace) -> int:
         print(f"fraction locked {out['fraction_locked']:.2f}, majority {out['majority_class']} "
               f"({out['majority_fraction']:.2f})")
     return 0
+
+
+def _parse_leg_at(flag: str, value: str) -> tuple[str, float]:
+    """``LEG@SECONDS`` (e.g. ``LF@30``) -> ("LF", 30.0); a clear error otherwise."""
+    leg, sep, at = value.partition("@")
+    try:
+        return leg, float(at)
+    except ValueError:
+        raise ValueError(f"{flag} = {value!r} is invalid: must be LEG@SECONDS, e.g. LF@30") from None
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -348,8 +366,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("selforg", help="does a gait organize itself? many seeds from random initial phases")
     p.add_argument("--seeds", type=int, default=10, help="number of seeds (1..N, default 10)")
-    p.add_argument("--alpha", default="0.05", help="0 (uncoupled control), a fixed value, or 'adaptive'")
+    p.add_argument("--alpha", default="0.03", help="0 (uncoupled control), a fixed value, or 'adaptive'")
     p.add_argument("--preset", choices=("selforg", "corrected"), default="selforg")
+    p.add_argument("--neighbour", type=float, default=0.0,
+                   help="Owaki-style neighbour-load gain (default 0: decoupled legs)")
+    p.add_argument("--knock", action="append", default=[], metavar="LEG@S",
+                   help="knock this leg's CPG half a cycle at S seconds (repeatable); adds recovery")
+    p.add_argument("--disable", action="append", default=[], metavar="LEG@S",
+                   help="fold this leg up at S seconds, as after an amputation (repeatable)")
     p.add_argument("--mi", type=float, default=None, help="CPG MI (default: the preset's)")
     p.add_argument("--seconds", type=float, default=40.0, help="simulated seconds per seed (default 40)")
     p.add_argument("--events", choices=("commanded", "contact"), default="commanded",

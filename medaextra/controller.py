@@ -27,11 +27,13 @@ import numpy as np
 from medaextra.cpg import CPGParams, so2_step
 from medaextra.forward_model import ForwardModelParams, contact_error, forward_model_step
 from medaextra.learning import DualRateParams, dual_rate_step
+from medaextra.legs import NEIGHBOURS
 from medaextra.morphology import mass_model
 from medaextra.premotor import PremotorNetwork
 from medaextra.validation import check_non_negative, check_positive, invalid
 
 THESIS_ONLINE_SIGMA: tuple[float, ...] = (0.2, 0.12, 0.15, 0.2, 0.12, 0.15)  # §4.3 step 5, legs RF..LH
+SELFORG_ALPHA: float = 0.03  # chapter 9: the fixed alpha at which every seed locks (10/10, 40 s)
 THESIS_SCENE_KG: float = 18.0242  # the scene's total mass (§2.4)
 THESIS_FORCE_DIVISOR_KG: float = 8.0 + 1.6121 + 6.0  # §4.3 step 2: "body weight + all leg parts + foot weight"
 
@@ -83,10 +85,20 @@ class ControllerParams:
         touches down (at most ``gate_timeout_s``); ``reset`` sets it to the stance-start state (centre 0,
         phase 0 = touch-down) when the foot touches down in the second half of swing. Needs a network
         whose phase 0 is touch-down (the corrected trajectories).
+    hold_descent_m_s, hold_descent_max_m : float
+        While the gate holds a leg, its foot target is lowered at this speed (body frame, m/s) up to
+        this depth (m) below where the network puts it, so that a foot that ends its swing above the
+        floor still finds it (PROTOTYPE_FINDINGS round 3: 0.1 m/s, at most 3 cm). 0 disables it.
     hold_angle_deg, hold_lead : float
         ``network="aligned"``: the corrected trajectories trained at ``mi`` with each leg's centres
         shifted so that the CPG angle ``hold_angle_deg`` (where a loaded unit stops, see
         :func:`medaextra.cpg.hold_point`) falls ``hold_lead`` cycles before lift-off.
+    neighbour_gain : float
+        An Owaki-style neighbour-load term (ANCHORS §2, Owaki 2017), the one non-local option: the
+        load that drives leg ``i``'s feedback becomes ``alpha_i F_tilde_i - neighbour_gain *
+        sum_j F_tilde_j`` over its ipsilateral neighbours and contralateral partner
+        (:data:`medaextra.legs.NEIGHBOURS`), so a leg is pushed out of its hold once its neighbours
+        carry the load. 0 (default) keeps the legs decoupled.
     control_dt_s : float
         Duration of one tick (for the gate's timeout), s.
     trajectory : ``"insect"`` or ``"straight"``
@@ -111,8 +123,11 @@ class ControllerParams:
     stand_window_s: tuple[float, float] = (0.5, 1.0)
     gate: str = "none"
     gate_timeout_s: float = 0.3  # PROTOTYPE_FINDINGS round 3
+    hold_descent_m_s: float = 0.0
+    hold_descent_max_m: float = 0.03  # PROTOTYPE_FINDINGS round 3
     hold_angle_deg: float = 130.0  # PROTOTYPE_FINDINGS round 1 / cpg.hold_point: loaded unit stops near 124-134 deg
     hold_lead: float = 0.06  # cycles before lift-off at which the hold point sits (ANCHORS checklist 2)
+    neighbour_gain: float = 0.0
     control_dt_s: float = 0.01
     trajectory: str = "insect"
 
@@ -143,6 +158,9 @@ class ControllerParams:
             raise invalid(owner, "stand_window_s", self.stand_window_s,
                           f"0 <= start < end <= targets_start_s ({self.targets_start_s})")
         check_positive(owner, "contact_threshold_fraction", self.contact_threshold_fraction)
+        check_non_negative(owner, "hold_descent_m_s", self.hold_descent_m_s)
+        check_non_negative(owner, "neighbour_gain", self.neighbour_gain)
+        check_non_negative(owner, "hold_descent_max_m", self.hold_descent_max_m)
         if self.initial_phases not in ("identical", "random"):
             raise invalid(owner, "initial_phases", self.initial_phases, "'identical' or 'random'")
 
@@ -172,8 +190,9 @@ def preset(name: str, alpha: float | None = None) -> ControllerParams:
     normalisation (bug 13), and the corrected network (metric trajectories, centres over one period, bug 6).
     ``selforg``: the corrected preset plus what PROTOTYPE_FINDINGS found made a gait lock: MI 0.05,
     straight-line stance strokes (duty 0.70), the hold point aligned to late stance, each leg's force
-    divided by its own standing load, the touch-down gate (hold + reset) and a fixed alpha of 0.05
-    (pass ``alpha`` to change it; the simulator should use compliant joints, ``Actuation(mode="spring")``).
+    divided by its own standing load, the touch-down gate (hold + reset, the held foot descending at
+    0.1 m/s) and a fixed alpha of 0.03 (chapter 9's alpha scan; pass ``alpha`` to change it; the
+    simulator should use compliant joints, ``Actuation(mode="spring")``).
     """
     base = ControllerParams(alpha=alpha)
     if name == "thesis":
@@ -183,8 +202,9 @@ def preset(name: str, alpha: float | None = None) -> ControllerParams:
                        forward_model=ForwardModelParams(polarity="intended"), initial_phases="random",
                        force_normalisation="tripod")
     if name == "selforg":
-        return replace(preset("corrected", alpha=0.05 if alpha is None else alpha), network="aligned", mi=0.05,
-                       force_normalisation="standing", gate="hold+reset", trajectory="straight")
+        return replace(preset("corrected", alpha=SELFORG_ALPHA if alpha is None else alpha), network="aligned",
+                       mi=0.05, force_normalisation="standing", gate="hold+reset", trajectory="straight",
+                       hold_descent_m_s=0.1)
     raise invalid("preset", "name", name, "'thesis', 'corrected' or 'selforg'")
 
 
@@ -261,6 +281,22 @@ class Controller:
                                      hold_time=z.copy(), stand_sum=z.copy(), scale=self.scale.copy())
         return self.state
 
+    def knock(self, leg: int, cycles: float = 0.5) -> None:
+        """Move one leg's CPG ``cycles`` of a period along its free-running limit cycle (a perturbation:
+        half a cycle puts it in antiphase to where it was)."""
+        from medaextra.rbf import limit_cycle
+
+        orbit, per, _ = limit_cycle(self.params.mi)
+        n = int(np.floor(per))
+        ring = orbit[:n]
+        here = np.angle(complex(*self.state.o[leg]))
+        j = int(np.argmin(np.abs(np.angle(np.exp(1j * (np.arctan2(ring[:, 1], ring[:, 0]) - here))))))
+        new = ring[(j + int(round(cycles * per))) % n]
+        o, a = self.state.o.copy(), self.state.a.copy()
+        o[leg] = new
+        a[leg] = np.arctanh(np.clip(new, -0.999999, 0.999999))
+        self.state = replace(self.state, o=o, a=a)
+
     def step(self, force_raw: np.ndarray, t: float, noise: np.ndarray) -> StepOutput:
         """Advance every leg one tick with this tick's raw foot forces (N) and noise samples (N)."""
         self.state, out = controller_step(self.state, force_raw, t, noise, self)
@@ -284,13 +320,18 @@ def controller_step(state: ControllerState, force_raw: np.ndarray, t: float, noi
             scale = 1.0 / np.maximum(stand_sum / stand_n, 1e-3 / ctl.scale)
             stand_n = 0
     f_tilde = f_bar * scale
-    feedback = np.stack([-state.alpha * f_tilde * np.cos(state.a[:, 0]),
-                         -state.alpha * f_tilde * np.sin(state.a[:, 1])], axis=1)
+    drive = state.alpha * f_tilde
+    if p.neighbour_gain and t > p.learning_start_s:
+        drive = drive - p.neighbour_gain * (NEIGHBOURS @ f_tilde)
+    feedback = np.stack([-drive * np.cos(state.a[:, 0]), -drive * np.sin(state.a[:, 1])], axis=1)
     o, a = so2_step(state.o, ctl.cpg, feedback)
     hold_time = state.hold_time
     if p.gate != "none" and t > p.targets_start_s:
         o, a, hold_time = _gate(state, o, a, raw > ctl.threshold_n, ctl)
     out = ctl.network.predict(o, ctl.denominators)  # (6, 4)
+    targets = out[:, :3]
+    if p.hold_descent_m_s > 0 and np.any(hold_time > 0):
+        targets = _lowered(targets, hold_time, p)
     lp, g = forward_model_step(state.lp, out[:, 3], p.forward_model)
     contact = (f_bar > ctl.threshold_n).astype(float)
     err = contact_error(g, contact)
@@ -302,7 +343,7 @@ def controller_step(state: ControllerState, force_raw: np.ndarray, t: float, noi
             alpha = np.full(6, float(p.alpha))
     new = ControllerState(o=o, a=a, lp=lp, k_fast=kf, k_slow=ks, alpha=alpha, force_buffer=buf,
                           hold_time=hold_time, stand_sum=stand_sum, scale=scale, stand_n=stand_n)
-    return new, StepOutput(targets=out[:, :3], fp=out[:, 3], predicted=g, contact=contact, error=err,
+    return new, StepOutput(targets=targets, fp=out[:, 3], predicted=g, contact=contact, error=err,
                            force_bar=f_bar, force_tilde=f_tilde, feedback=feedback)
 
 
@@ -325,6 +366,16 @@ def _gate(state: ControllerState, o: np.ndarray, a: np.ndarray, touch: np.ndarra
         a = np.where(reset[:, None], np.arctanh(np.clip(ctl.start_state, -0.999999, 0.999999)), a)
         hold_time = np.where(reset, 0.0, hold_time)
     return o, a, hold_time
+
+
+def _lowered(targets: np.ndarray, hold_time: np.ndarray, p: ControllerParams) -> np.ndarray:
+    """Joint targets (6, 3) with each held leg's foot lowered by ``min(v t_hold, max)`` (body frame)."""
+    from medaextra.kinematics import forward, inverse
+
+    feet = forward(targets)
+    feet[:, 2] -= np.minimum(p.hold_descent_m_s * hold_time, p.hold_descent_max_m)
+    lowered = inverse(feet, on_limit="clip", on_unreachable="clamp").angles
+    return np.where((hold_time > 0)[:, None], lowered, targets)
 
 
 def aligned_network(params: ControllerParams, recording=None) -> PremotorNetwork:

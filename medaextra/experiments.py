@@ -254,9 +254,49 @@ def mi_sweep(params: SweepParams | None = None, seed: int = 0, recording=None) -
 # Walking online (thesis §4.4, §5.2-5.3)
 # ----------------------------------------------------------------------------------------------
 
+PERTURBATIONS: tuple[str, ...] = ("knock", "disable")
+DISABLED_CTR_RAD: float = np.radians(60.0)  # a disabled leg: femur raised 60 deg, tibia folded to its limit
+
+
+@dataclass(frozen=True)
+class Perturbation:
+    """Something done to one leg during a walk (issue 8: recovery).
+
+    Attributes
+    ----------
+    kind : ``"knock"`` or ``"disable"``
+        ``knock``: the leg's CPG is moved ``cycles`` of a period along its limit cycle once;
+        ``disable``: from then on the leg is folded up off the floor (TC held, CTr at
+        :data:`DISABLED_CTR_RAD`, FTi at its flexion limit), as after an amputation; its CPG keeps
+        running but its foot carries nothing.
+    leg : str
+        A leg name (:data:`medaextra.legs.LEGS`).
+    at_s : float
+        When, s.
+    cycles : float
+        ``knock`` only: how far the CPG is moved (0.5: half a cycle).
+    """
+
+    kind: str
+    leg: str
+    at_s: float
+    cycles: float = 0.5
+
+    def __post_init__(self) -> None:
+        if self.kind not in PERTURBATIONS:
+            raise invalid("Perturbation", "kind", self.kind, "'knock' or 'disable'")
+        if self.leg not in LEGS:
+            raise invalid("Perturbation", "leg", self.leg, f"one of {', '.join(LEGS)}")
+        if not np.isfinite(self.at_s) or self.at_s <= 0:
+            raise invalid("Perturbation", "at_s", self.at_s, "a time > 0 s")
+
+    @property
+    def index(self) -> int:
+        return LEGS.index(self.leg)
+
 def walk(params, seconds: float = 60.0, seed: int = 0, sim: SimParams | None = None, network=None,
          progress: bool = False, label: str = "", snapshots_at: tuple[float, ...] = (),
-         snapshot_view: str = "perspective"):
+         snapshot_view: str = "perspective", perturbations: tuple[Perturbation, ...] = ()):
     """The thesis's walking protocol: released on the floor at t = 0, joint targets from
     ``params.targets_start_s`` (1 s), feedback and learning from ``params.learning_start_s`` (3 s).
 
@@ -274,6 +314,8 @@ def walk(params, seconds: float = 60.0, seed: int = 0, sim: SimParams | None = N
     snapshots_at : tuple of float
         Times (s) at which to take a picture; returned in ``record.snapshots`` order by
         :func:`walk` as the second value when given.
+    perturbations : tuple of Perturbation
+        Knocks and disabled legs (applied at the first tick at or after their time).
 
     Returns
     -------
@@ -302,12 +344,24 @@ def walk(params, seconds: float = 60.0, seed: int = 0, sim: SimParams | None = N
 
         ticks = tqdm(ticks, desc=label or "walk", unit="tick", leave=False)
     failure = None
+    pending = sorted(perturbations, key=lambda p: p.at_s)
+    disabled = np.zeros(6, bool)
     with Simulator(sp) as simulator:
         obs = simulator.step()
+        folded = simulator.pose.copy()
+        folded[:, 1] = DISABLED_CTR_RAD
+        folded[:, 2] = lo[:, 2]
         for k in ticks:
             t = (k + 1) * dt
+            while pending and pending[0].at_s <= t + 1e-9:
+                pert = pending.pop(0)
+                if pert.kind == "knock":
+                    ctl.knock(pert.index, pert.cycles)
+                else:
+                    disabled[pert.index] = True
             out = ctl.step(obs.foot_force, t, rng.normal(0.0, params.force_noise_n, 6))
             target = np.clip(out.targets, lo, hi) if t > params.targets_start_s else simulator.pose
+            target = np.where(disabled[:, None], folded, target)
             obs = simulator.step(target)
             st = ctl.state
             for key, val in (("cpg", st.o), ("targets", out.targets), ("q", obs.q), ("force", obs.foot_force),

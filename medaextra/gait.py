@@ -14,6 +14,7 @@ below 5 %. Identical uncoupled oscillators pass this too, so emergence is judged
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -128,7 +129,9 @@ def circular_std(phases: np.ndarray, axis: int = 0) -> np.ndarray:
 
 def circular_mean(phases: np.ndarray, axis: int = 0) -> np.ndarray:
     """Circular mean of phases in cycles, in [0, 1)."""
-    z = np.nanmean(np.exp(2j * np.pi * np.asarray(phases, float)), axis=axis)
+    with warnings.catch_warnings():  # an all-NaN column (a leg without events) is NaN, silently
+        warnings.simplefilter("ignore", RuntimeWarning)
+        z = np.nanmean(np.exp(2j * np.pi * np.asarray(phases, float)), axis=axis)
     return np.mod(np.angle(z) / (2 * np.pi), 1.0)
 
 
@@ -237,6 +240,57 @@ def analyse(contact: np.ndarray, t: np.ndarray, onset_s: float = 0.0, reference:
                         window_cv=wcv, locked_windows=ok, locked=locked, convergence_cycle=conv,
                         convergence_s=conv_s, mean_phases=mean, gait_class=cls, template=tmpl,
                         class_distance=dist, direction=direction)
+
+
+def recovery(analysis: GaitAnalysis, at_s: float, ignore: tuple[int, ...] = (), window: int = 10,
+             tolerance: float = 0.10, std_max: float = 0.15, cv_max: float = 0.05) -> dict:
+    """How a locked pattern comes back after a perturbation at ``at_s`` (issue 8: knock, amputation).
+
+    The pattern before is the circular mean of the last ``window`` cycles that start before ``at_s``.
+    After it, cycle by cycle, the distance of the phase vector to that pattern is the largest circular
+    distance over the legs not in ``ignore`` (a disabled leg, for instance).
+
+    Returns
+    -------
+    dict with
+        ``pre_locked`` (the window before passes the lock test on the kept legs), ``pre_phases`` (6,),
+        ``returned_cycles`` / ``returned_s``: first cycle after ``at_s`` from which ``window``
+        consecutive cycles all lie within ``tolerance`` cycles of the pattern before (None if never),
+        ``relocked_cycles`` / ``relocked_s``: first cycle after ``at_s`` from which every later
+        ``window``-cycle window passes the lock test on the kept legs (None if the end is unlocked),
+        ``final_phases`` (6,) and ``final_distance`` to the pattern before, ``cycles_after``.
+    """
+    starts, phases, periods = analysis.starts, analysis.phases, analysis.periods
+    keep = np.array([i not in ignore for i in range(phases.shape[1])])
+    before, p_before = phases[starts < at_s][-window:], periods[starts < at_s][-window:]
+    after, t_after, p_after = phases[starts >= at_s], starts[starts >= at_s], periods[starts >= at_s]
+    out = {"pre_locked": False, "pre_phases": [float("nan")] * len(keep), "returned_cycles": None,
+           "returned_s": None, "relocked_cycles": None, "relocked_s": None,
+           "final_phases": [float("nan")] * len(keep), "final_distance": float("inf"), "cycles_after": len(after)}
+    if len(before) < window or len(after) < window:
+        return out
+    pre = circular_mean(before, axis=0)
+    out["pre_phases"] = [float(v) for v in pre]
+    out["pre_locked"] = bool(np.all(circular_std(before[:, keep], axis=0) < std_max)
+                             and p_before.std() / p_before.mean() < cv_max)
+    d = np.mod(after[:, keep] - pre[keep], 1.0)
+    dist = np.where(np.isfinite(d), np.minimum(d, 1.0 - d), np.inf).max(axis=1)
+    close = dist <= tolerance
+    for c in range(len(after) - window + 1):
+        if close[c:c + window].all():
+            out["returned_cycles"], out["returned_s"] = c, float(t_after[c] - at_s)
+            break
+    n_win = len(after) - window + 1
+    ok = np.array([np.all(circular_std(after[k:k + window][:, keep], axis=0) < std_max)
+                   and p_after[k:k + window].std() / p_after[k:k + window].mean() < cv_max for k in range(n_win)])
+    if ok[-1]:
+        bad = np.flatnonzero(~ok)
+        c = int(bad[-1] + 1) if len(bad) else 0
+        out["relocked_cycles"], out["relocked_s"] = c, float(t_after[c] - at_s)
+    final = circular_mean(after[-window:], axis=0)
+    out["final_phases"] = [float(v) for v in final]
+    out["final_distance"] = phase_distance(final[keep], pre[keep])
+    return out
 
 
 def emergence(analyses: list[GaitAnalysis]) -> dict:

@@ -40,23 +40,48 @@ class SelforgParams:
         the leg's duty factor) or from measured foot contact.
     compliant : bool
         Spring + damper joints (``Actuation(mode="spring")``) instead of the stiff position servo.
+    damper_reference : ``"feedforward"`` or ``"zero"``
+        What the compliant joints' damper tracks (:class:`medaextra.sim.Actuation`).
     overrides : tuple of (field, value)
         Further :class:`medaextra.controller.ControllerParams` changes (ablations).
+    perturbation : tuple of (kind, leg, at_s)
+        Knocks and disabled legs (:class:`medaextra.experiments.Perturbation`); each seed then also
+        reports ``recovery`` (:func:`medaextra.gait.recovery`, a disabled leg left out) and its speed
+        after the first perturbation. The reference leg LH cannot be disabled.
     """
 
     preset: str = "selforg"
-    alpha: float | None = 0.05
+    alpha: float | None = 0.03  # controller.SELFORG_ALPHA
     mi: float | None = None
     seconds: float = 40.0
     events: str = "commanded"
     compliant: bool = True
+    damper_reference: str = "feedforward"
     overrides: tuple = ()
+    perturbation: tuple = ()
 
     def __post_init__(self) -> None:
+        for item in self.perturbation:
+            pert = self._perturbation(item)
+            if pert.at_s >= self.seconds:
+                raise invalid("SelforgParams", "perturbation", item, f"a time before the end ({self.seconds} s)")
+            if pert.kind == "disable" and pert.leg == "LH":
+                raise invalid("SelforgParams", "perturbation", item, "a leg other than LH (the reference leg)")
         if self.events not in ("commanded", "contact"):
             raise invalid("SelforgParams", "events", self.events, "'commanded' or 'contact'")
         if self.seconds <= 5.0:
             raise invalid("SelforgParams", "seconds", self.seconds, "> 5 s (feedback starts at 3 s)")
+
+    @staticmethod
+    def _perturbation(item):
+        from medaextra.experiments import Perturbation
+
+        if not isinstance(item, (tuple, list)) or len(item) != 3:
+            raise invalid("SelforgParams", "perturbation", item, "(kind, leg, at_s) triples")
+        return Perturbation(kind=item[0], leg=item[1], at_s=float(item[2]))
+
+    def perturbations(self) -> tuple:
+        return tuple(self._perturbation(item) for item in self.perturbation)
 
     def controller_params(self):
         from medaextra.controller import preset
@@ -71,7 +96,8 @@ class SelforgParams:
     def sim_params(self):
         from medaextra.sim import Actuation, SimParams
 
-        return SimParams(actuation=Actuation(mode="spring" if self.compliant else "position"))
+        return SimParams(actuation=Actuation(mode="spring" if self.compliant else "position",
+                                             damper_reference=self.damper_reference))
 
 
 def run_seed(params: SelforgParams, seed: int) -> dict:
@@ -82,13 +108,26 @@ def run_seed(params: SelforgParams, seed: int) -> dict:
 
     cp = params.controller_params()
     ctl = Controller(cp)
-    rec = walk(cp, seconds=params.seconds, seed=seed, sim=params.sim_params(), network=ctl.network)
+    perts = params.perturbations()
+    rec = walk(cp, seconds=params.seconds, seed=seed, sim=params.sim_params(), network=ctl.network,
+               perturbations=perts)
     commanded = commanded_stance(rec.cpg, ctl)
     seq = commanded if params.events == "commanded" else rec.contact
     a = gait.analyse(seq, rec.t, onset_s=cp.learning_start_s)
     other = gait.analyse(rec.contact if params.events == "commanded" else commanded, rec.t,
                          onset_s=cp.learning_start_s)
     m = rec.metrics()
+    extra = {}
+    if perts:
+        from medaextra.records import BODY_LENGTH_M
+
+        first = min(p.at_s for p in perts)
+        ignore = tuple(p.index for p in perts if p.kind == "disable")
+        extra["recovery"] = gait.recovery(a, first, ignore=ignore)
+        after = rec.t >= first
+        before = (rec.t >= cp.learning_start_s) & ~after
+        extra["speed_before_bl_s"] = _speed(rec, before) / BODY_LENGTH_M
+        extra["speed_after_bl_s"] = _speed(rec, after) / BODY_LENGTH_M
     return {
         "seed": int(seed), "locked": a.locked, "gait_class": a.gait_class, "template": a.template,
         "class_distance": float(a.class_distance), "convergence_cycles": a.convergence_cycle,
@@ -99,8 +138,17 @@ def run_seed(params: SelforgParams, seed: int) -> dict:
         "duty": [float(v) for v in a.duty], "direction": a.direction,
         "phases": a.phases.tolist(), "cycle_starts": a.starts.tolist(),
         "locked_other_events": other.locked, "alpha_final": m["alpha_final"],
-        "cost_of_transport": m["cost_of_transport"], "distance_m": m["distance_m"],
+        "cost_of_transport": m["cost_of_transport"], "distance_m": m["distance_m"], **extra,
     }
+
+
+def _speed(rec, mask: np.ndarray) -> float:
+    """Path speed (net displacement / time) over the ticks in ``mask``, m/s."""
+    idx = np.flatnonzero(mask)
+    if len(idx) < 2:
+        return float("nan")
+    d = rec.base_pos[idx[-1], :2] - rec.base_pos[idx[0], :2]
+    return float(np.linalg.norm(d) / (rec.t[idx[-1]] - rec.t[idx[0]]))
 
 
 def commanded_stance(cpg: np.ndarray, ctl) -> np.ndarray:

@@ -76,7 +76,9 @@ class Actuation:
     explicit spring torque ``spring_nm_per_rad * (q* - q)``, clipped to ``max_torque_nm``, applied at
     every physics substep, plus pybullet's implicit velocity motor tracking the feed-forward velocity
     with at most ``damper_nm`` (an unconditionally stable damper). Both gains are given for the 18 kg
-    scene and scale with the robot's mass.
+    scene and scale with the robot's mass. The damper's reference velocity is the one passed to
+    :meth:`Simulator.step`, or, when none is passed and ``damper_reference="feedforward"``, the change
+    of the targets since the previous tick divided by the tick; ``"zero"`` damps towards rest.
     """
 
     max_torque_nm: float = 30.0  # §2.4: the Lua script sets 30 N m on all 18 joints
@@ -85,6 +87,7 @@ class Actuation:
     mode: str = "position"
     spring_nm_per_rad: float = 200.0  # PROTOTYPE_FINDINGS round 3: Kp 200 N m/rad on 18 kg
     damper_nm: float = 2.0  # PROTOTYPE_FINDINGS round 3: velocity-motor force cap 2 N m on 18 kg
+    damper_reference: str = "feedforward"  # PROTOTYPE_FINDINGS round 3: tracks the feed-forward velocity
 
     def __post_init__(self) -> None:
         for name in ("max_torque_nm", "max_velocity_rad_s", "position_rate_per_s", "spring_nm_per_rad",
@@ -92,6 +95,8 @@ class Actuation:
             check_positive("Actuation", name, getattr(self, name))
         if self.mode not in ("position", "spring"):
             raise invalid("Actuation", "mode", self.mode, "'position' or 'spring'")
+        if self.damper_reference not in ("feedforward", "zero"):
+            raise invalid("Actuation", "damper_reference", self.damper_reference, "'feedforward' or 'zero'")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -375,7 +380,8 @@ class Simulator:
         targets : array, shape (6, 3), rad, optional
             Joint position targets (kept from the previous tick when omitted).
         velocities : array, shape (6, 3), rad/s, optional
-            Feed-forward target velocities (default 0, as the original servo).
+            Feed-forward target velocities (default: 0 for the position servo, as the original; for
+            the spring mode see :class:`Actuation` ``damper_reference``).
         """
         if self.failure is not None:
             raise SimulationFailure(f"simulator stopped after a failure: {self.failure}")
@@ -383,10 +389,15 @@ class Simulator:
             t = np.asarray(targets, float)
             if t.shape != (6, 3) or not np.all(np.isfinite(t)):
                 raise ValueError(f"Simulator.step: targets must be finite with shape (6, 3), got {t.shape}")
+            if (velocities is None and self.params.actuation.mode == "spring"
+                    and self.params.actuation.damper_reference == "feedforward"):
+                velocities = (t - self.targets) / self.params.control_dt_s
             self.targets = t
             self._send(t, velocities)
         elif velocities is not None:
             self._send(self.targets, velocities)
+        elif self.params.actuation.mode == "spring":  # targets kept: the damper's reference is rest
+            self._send(self.targets, None)
         pb = self._pb
         force = np.zeros(6)
         slot = self._foot_slot

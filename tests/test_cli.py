@@ -140,3 +140,15 @@ def test_selforg_json(capsys):
     for key in ("fraction_locked", "majority_class", "majority_fraction"):
         assert key in res
     assert cli.main(["selforg", "--seeds", "0"]) == 2
+
+
+def test_selforg_knock_reports_recovery(capsys):
+    assert cli.main(["selforg", "--seeds", "1", "--seconds", "8", "--knock", "LF@6", "--no-cache", "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["params"]["perturbation"] == [["knock", "LF", 6.0]]
+    rec = res["seeds"][0]["recovery"]
+    assert {"pre_locked", "returned_cycles", "relocked_cycles", "final_distance"} <= set(rec)
+    assert cli.main(["selforg", "--seeds", "1", "--knock", "LF30"]) == 2
+    assert "--knock = 'LF30' is invalid" in capsys.readouterr().err
+    assert cli.main(["selforg", "--seeds", "1", "--disable", "LH@10"]) == 2
+    assert "reference leg" in capsys.readouterr().err

@@ -131,3 +131,64 @@ def test_gate_holds_a_cpg_entering_stance_without_touch_down():
     assert np.all(hold_time == p.control_dt_s)
     released, _, _ = C._gate(st, o_new, o_new, np.ones(6, bool), ctl)  # touch-down: no hold
     np.testing.assert_array_equal(released, o_new)
+
+
+def test_held_foot_descends_at_the_set_speed_up_to_the_limit():
+    from medaextra.kinematics import forward
+
+    p = replace(C.preset("selforg"), alpha=0.0)
+    ctl = C.Controller(p)
+    targets = ctl.network.predict(ctl.network.centers[:, -1])[:, :3]
+    hold = np.array([0.05, 0.0, 0.2, 1.0, 0.0, 0.0])  # s held
+    low = C._lowered(targets, hold, p)
+    dz = forward(targets)[:, 2] - forward(low)[:, 2]
+    np.testing.assert_allclose(dz, [0.005, 0.0, 0.02, 0.03, 0.0, 0.0], atol=1e-9)
+    np.testing.assert_array_equal(low[hold == 0], targets[hold == 0])
+
+
+def test_knock_moves_a_cpg_half_a_cycle():
+    p = replace(C.preset("selforg"), alpha=0.0)
+    ctl = C.Controller(p)
+    ctl.reset(np.random.default_rng(2))
+    before = ctl.state.o.copy()
+    ctl.knock(3, 0.5)
+    after = ctl.state.o
+    np.testing.assert_array_equal(np.delete(after, 3, 0), np.delete(before, 3, 0))
+    # the free-running CPG from the old state reaches the new one after half a period (to one step)
+    from medaextra.cpg import period, so2_step
+
+    per = period(params=ctl.cpg)
+    o = before[3:4]
+    path = [o]
+    for _ in range(int(round(per / 2)) + 1):
+        o, _ = so2_step(o, ctl.cpg, np.zeros((1, 2)))
+        path.append(o)
+    path = np.concatenate(path)
+    step = np.linalg.norm(np.diff(path, axis=0), axis=1).max()
+    assert np.linalg.norm(path[int(round(per / 2))] - after[3]) <= step
+    np.testing.assert_allclose(np.tanh(ctl.state.a[3]), after[3], atol=1e-6)
+
+
+def test_neighbour_term_pushes_a_loaded_leg_on():
+    """alpha F_i - g sum_j F_j: with neighbours loaded, the leg's feedback is weaker than its own load
+    alone would make it (and changes sign when they carry enough)."""
+    base = replace(C.preset("selforg"), alpha=0.05, learning_start_s=0.0, stand_window_s=(0.0, 0.01),
+                   targets_start_s=0.01, force_noise_n=0.0, force_window=1)
+
+    def feedback(gain, load):
+        ctl = C.Controller(replace(base, neighbour_gain=gain))
+        ctl.reset(np.random.default_rng(0))
+        ctl.step(np.full(6, 30.0), 0.005, np.zeros(6))  # standing window: each leg reads 1 at 30 N
+        for k in range(4):
+            ctl.step(load, 0.02 + 0.01 * k, np.zeros(6))
+        a = ctl.state.a.copy()  # the feedback uses the previous tick's pre-activations
+        return ctl.step(load, 0.07, np.zeros(6)).feedback, a
+
+    load = np.array([30.0, 30.0, 0.0, 30.0, 0.0, 0.0])
+    own, _ = feedback(0.0, load)
+    mixed, a = feedback(0.01, load)
+    drive = 0.05 * load / 30.0 - 0.01 * (C.NEIGHBOURS @ (load / 30.0))
+    np.testing.assert_allclose(mixed[:, 0], -drive * np.cos(a[:, 0]), rtol=1e-9)
+    assert abs(mixed[0, 0]) < abs(own[0, 0])  # RF: its neighbours RM and LF carry load
+    with pytest.raises(ValueError, match="neighbour_gain"):
+        replace(base, neighbour_gain=-1.0)

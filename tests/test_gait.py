@@ -77,3 +77,25 @@ def test_largest_cluster_counts_mirrors():
     vs = [t, G.mirror_phases(t), t + 0.02, np.array([0.1, 0.3, 0.9, 0.55, 0.75, 0.0])]
     assert sorted(G.largest_cluster(vs)) == [0, 1, 2]
     assert len(G.largest_cluster(vs, mirror=False)) == 2
+
+
+def test_recovery_after_a_knock_and_with_a_leg_left_out():
+    tripod = np.array(TRIPOD)
+    knocked = tripod.copy()
+    knocked[3] = 0.5  # LF half a cycle off for a while
+    parts = [G.synthetic_contact(tripod, 0.45, 0.6, 9.0), G.synthetic_contact(knocked, 0.45, 0.6, 0.45 * 3),
+             G.synthetic_contact(tripod, 0.45, 0.6, 9.0)]
+    c = np.vstack([p[0] for p in parts])
+    t = np.arange(len(c)) * 0.01
+    a = G.analyse(c, t)
+    r = G.recovery(a, 9.0)
+    assert r["pre_locked"] and r["final_distance"] < 0.02
+    assert 2 <= r["returned_cycles"] <= 5  # three knocked cycles, the first one partly before the knock
+    assert r["relocked_cycles"] is not None
+    # the same with LF left out: nothing changed on the kept legs
+    r2 = G.recovery(a, 9.0, ignore=(3,))
+    assert r2["returned_cycles"] == 0
+    # never comes back: returned is None
+    c3 = np.vstack([parts[0][0], G.synthetic_contact(knocked, 0.45, 0.6, 9.0)[0]])
+    r3 = G.recovery(G.analyse(c3, np.arange(len(c3)) * 0.01), 9.0)
+    assert r3["returned_cycles"] is None and r3["final_distance"] == pytest.approx(0.5, abs=0.02)

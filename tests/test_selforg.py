@@ -59,3 +59,27 @@ def test_unclassified_is_not_a_majority_class():
     agg = S.aggregate(seeds)
     assert agg["fraction_locked"] == 1.0 and agg["majority_class"] == "tripod" and agg["majority_fraction"] == 0.1
     assert S.aggregate([_fake(1, True, "unclassified")])["majority_class"] is None
+
+
+def test_perturbation_validation():
+    with pytest.raises(ValueError, match="Perturbation.leg"):
+        S.SelforgParams(perturbation=(("knock", "XX", 10.0),))
+    with pytest.raises(ValueError, match="Perturbation.kind"):
+        S.SelforgParams(perturbation=(("kick", "LF", 10.0),))
+    with pytest.raises(ValueError, match="before the end"):
+        S.SelforgParams(seconds=20.0, perturbation=(("knock", "LF", 25.0),))
+    with pytest.raises(ValueError, match="triples"):
+        S.SelforgParams(perturbation=("knock",))
+
+
+def test_a_disabled_leg_stays_off_the_floor():
+    from medaextra.controller import Controller
+    from medaextra.experiments import Perturbation, walk
+
+    p = S.SelforgParams(seconds=8.0)
+    cp = p.controller_params()
+    rec = walk(cp, seconds=8.0, seed=1, sim=p.sim_params(), network=Controller(cp).network,
+               perturbations=(Perturbation("disable", "RM", 5.0),))
+    late = rec.t > 5.5
+    assert rec.force[late, 1].max() == 0.0  # RM never touches again
+    assert rec.force[late][:, [0, 2, 3, 4, 5]].sum(axis=1).mean() > 0.8 * 18.0242 * 9.81  # the others carry it

@@ -125,3 +125,28 @@ def test_compliant_joints_stand_with_symmetric_loads():
     assert 0.12 < obs.base_pos[2] < 0.15
     with pytest.raises(ValueError, match=r"Actuation\.mode"):
         Actuation(mode="hydraulic")
+
+
+def _swing_lag(reference):
+    """Held robot, compliant joints, one joint driven by a ramp: RMS tracking error, rad."""
+    from medaextra.sim import Actuation
+
+    p = SimParams(mode="held", actuation=Actuation(mode="spring", damper_reference=reference))
+    with Simulator(p) as sim:
+        target = sim.pose.copy()
+        err = []
+        for _ in range(30):
+            target[1, 0] += 0.02  # 2 rad/s on RM TC
+            obs = sim.step(target)
+            err.append(target[1, 0] - obs.q[1, 0])
+        return float(np.sqrt(np.mean(np.square(err))))
+
+
+def test_spring_damper_tracks_the_feed_forward_velocity():
+    """Damping towards rest brakes a moving joint; tracking the targets' own velocity does not."""
+    lag_ff, lag_zero = _swing_lag("feedforward"), _swing_lag("zero")
+    assert 0 < lag_ff < 0.8 * lag_zero
+    from medaextra.sim import Actuation
+
+    with pytest.raises(ValueError, match=r"Actuation\.damper_reference"):
+        Actuation(damper_reference="ahead")
