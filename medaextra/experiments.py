@@ -294,6 +294,7 @@ class Perturbation:
     def index(self) -> int:
         return LEGS.index(self.leg)
 
+
 def walk(params, seconds: float = 60.0, seed: int = 0, sim: SimParams | None = None, network=None,
          progress: bool = False, label: str = "", snapshots_at: tuple[float, ...] = (),
          snapshot_view: str = "perspective", perturbations: tuple[Perturbation, ...] = ()):

@@ -259,18 +259,19 @@ def recovery(analysis: GaitAnalysis, at_s: float, ignore: tuple[int, ...] = (), 
         ``relocked_cycles`` / ``relocked_s``: first cycle after ``at_s`` from which every later
         ``window``-cycle window passes the lock test on the kept legs (None if the end is unlocked),
         ``final_phases`` (6,) and ``final_distance`` to the pattern before, ``cycles_after``.
+        Values that do not exist (a disabled leg's phase, too few cycles) are None (JSON-ready).
     """
     starts, phases, periods = analysis.starts, analysis.phases, analysis.periods
     keep = np.array([i not in ignore for i in range(phases.shape[1])])
     before, p_before = phases[starts < at_s][-window:], periods[starts < at_s][-window:]
     after, t_after, p_after = phases[starts >= at_s], starts[starts >= at_s], periods[starts >= at_s]
-    out = {"pre_locked": False, "pre_phases": [float("nan")] * len(keep), "returned_cycles": None,
+    out = {"pre_locked": False, "pre_phases": [None] * len(keep), "returned_cycles": None,
            "returned_s": None, "relocked_cycles": None, "relocked_s": None,
-           "final_phases": [float("nan")] * len(keep), "final_distance": float("inf"), "cycles_after": len(after)}
+           "final_phases": [None] * len(keep), "final_distance": None, "cycles_after": len(after)}
     if len(before) < window or len(after) < window:
         return out
     pre = circular_mean(before, axis=0)
-    out["pre_phases"] = [float(v) for v in pre]
+    out["pre_phases"] = [float(v) if np.isfinite(v) else None for v in pre]
     out["pre_locked"] = bool(np.all(circular_std(before[:, keep], axis=0) < std_max)
                              and p_before.std() / p_before.mean() < cv_max)
     d = np.mod(after[:, keep] - pre[keep], 1.0)
@@ -288,8 +289,9 @@ def recovery(analysis: GaitAnalysis, at_s: float, ignore: tuple[int, ...] = (), 
         c = int(bad[-1] + 1) if len(bad) else 0
         out["relocked_cycles"], out["relocked_s"] = c, float(t_after[c] - at_s)
     final = circular_mean(after[-window:], axis=0)
-    out["final_phases"] = [float(v) for v in final]
-    out["final_distance"] = phase_distance(final[keep], pre[keep])
+    out["final_phases"] = [float(v) if np.isfinite(v) else None for v in final]
+    dist_final = phase_distance(final[keep], pre[keep])
+    out["final_distance"] = dist_final if np.isfinite(dist_final) else None
     return out
 
 

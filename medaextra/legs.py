@@ -33,6 +33,8 @@ SEGMENT_INDEX: np.ndarray = np.array([0, 1, 2, 0, 1, 2])
 """Index into :data:`SEGMENTS` of each leg, shape (6,)."""
 
 MIRROR_INDEX: np.ndarray = np.array([3, 4, 5, 0, 1, 2])
+"""``MIRROR_INDEX[i]`` is the index of the contralateral partner of leg ``i``, shape (6,)."""
+
 NEIGHBOURS: np.ndarray = np.array([  # ipsilateral adjacent legs and the contralateral partner (Owaki 2017)
     # RF RM RH LF LM LH
     [0, 1, 0, 1, 0, 0],  # RF
@@ -43,7 +45,6 @@ NEIGHBOURS: np.ndarray = np.array([  # ipsilateral adjacent legs and the contral
     [0, 0, 1, 0, 1, 0],  # LH
 ], float)
 """Neighbour matrix, ``NEIGHBOURS[i, j] = 1`` when leg ``j`` is a neighbour of leg ``i`` (LEGS order)."""
-"""``MIRROR_INDEX[i]`` is the index of the contralateral partner of leg ``i``, shape (6,)."""
 
 _THESIS_SEGMENT = {"F": "fore", "M": "mid", "H": "hind"}
 _ORIGINAL_NAMES = ("R0", "R1", "R2", "L0", "L1", "L2")

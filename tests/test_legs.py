@@ -72,3 +72,11 @@ def test_bad_names_raise_naming_the_value(call, match):
 def test_constants_are_read_only():
     with pytest.raises(ValueError):
         legs.SIDE_SIGN[0] = 1.0
+
+
+def test_neighbours_are_symmetric_and_mirror_invariant():
+    from medaextra.legs import MIRROR_INDEX, NEIGHBOURS
+
+    np.testing.assert_array_equal(NEIGHBOURS, NEIGHBOURS.T)
+    np.testing.assert_array_equal(NEIGHBOURS[np.ix_(MIRROR_INDEX, MIRROR_INDEX)], NEIGHBOURS)
+    assert NEIGHBOURS.sum(axis=1).tolist() == [2, 3, 2, 2, 3, 2]  # fore/hind: 1 ipsilateral + partner
