@@ -272,10 +272,6 @@ def _cmd_selforg(args: argparse.Namespace) -> int:
     result = selforg.run_seeds(params, range(1, args.seeds + 1), jobs=args.jobs, scheduler=args.dask,
                                cache_dir=cache)
     out = result.to_json()
-    if perturbation:
-        for s, full in zip(out["seeds"], result.seeds):
-            s["recovery"] = full["recovery"]
-            s["speed_after_bl_s"] = full["speed_after_bl_s"]
     if args.json:
         print(json.dumps(out, indent=2))
     else:

@@ -207,6 +207,29 @@ class GaitAnalysis:
     direction: str
 
 
+def lock_windows(phases: np.ndarray, periods: np.ndarray, window: int = 10, std_max: float = 0.15,
+                 cv_max: float = 0.05, keep: np.ndarray | None = None):
+    """The lock test over every ``window``-cycle window of event phases (K, 6) and periods (K,).
+
+    Returns ``window_std`` (K - window + 1, 6) rad, ``window_cv`` (K - window + 1,) and ``ok``
+    (K - window + 1,) bool: every leg in ``keep`` (default all) below ``std_max`` and the CV below ``cv_max``.
+    """
+    n_win = max(len(phases) - window + 1, 0)
+    wstd = np.array([circular_std(phases[k:k + window], axis=0) for k in range(n_win)]).reshape(n_win, phases.shape[1])
+    wcv = np.array([periods[k:k + window].std() / periods[k:k + window].mean() for k in range(n_win)])
+    kept = wstd if keep is None else wstd[:, keep]
+    ok = np.all(kept < std_max, axis=1) & (wcv < cv_max) if n_win else np.zeros(0, bool)
+    return wstd, wcv, ok
+
+
+def _final_run_start(ok: np.ndarray) -> int | None:
+    """First window from which every later window passes (None if the last one fails)."""
+    if not len(ok) or not ok[-1]:
+        return None
+    bad = np.flatnonzero(~ok)
+    return int(bad[-1] + 1) if len(bad) else 0
+
+
 def analyse(contact: np.ndarray, t: np.ndarray, onset_s: float = 0.0, reference: int = 5, window: int = 10,
             std_max: float = 0.15, cv_max: float = 0.05, min_on: int = 2, min_off: int = 2) -> GaitAnalysis:
     """All gait metrics of a contact sequence (shape (m, 6), ticks at times ``t``).
@@ -219,15 +242,9 @@ def analyse(contact: np.ndarray, t: np.ndarray, onset_s: float = 0.0, reference:
     phases, periods, starts = event_phases(liftoffs(c, t), reference)
     keep = starts >= onset_s
     phases, periods, starts = phases[keep], periods[keep], starts[keep]
-    n_win = max(len(phases) - window + 1, 0)
-    wstd = np.array([circular_std(phases[k:k + window], axis=0) for k in range(n_win)]).reshape(n_win, c.shape[1])
-    wcv = np.array([periods[k:k + window].std() / periods[k:k + window].mean() for k in range(n_win)])
-    ok = np.all(wstd < std_max, axis=1) & (wcv < cv_max) if n_win else np.zeros(0, bool)
-    locked = bool(n_win and ok[-1])
-    conv = None
-    if locked:
-        bad = np.flatnonzero(~ok)
-        conv = int(bad[-1] + 1) if len(bad) else 0
+    wstd, wcv, ok = lock_windows(phases, periods, window, std_max, cv_max)
+    locked = bool(len(ok) and ok[-1])
+    conv = _final_run_start(ok)
     conv_s = float(starts[conv] - onset_s) if conv is not None else None
     last = phases[-window:] if len(phases) else np.full((1, c.shape[1]), np.nan)
     mean = circular_mean(last, axis=0) if np.isfinite(last).any() else np.full(c.shape[1], np.nan)
@@ -272,8 +289,7 @@ def recovery(analysis: GaitAnalysis, at_s: float, ignore: tuple[int, ...] = (), 
         return out
     pre = circular_mean(before, axis=0)
     out["pre_phases"] = [float(v) if np.isfinite(v) else None for v in pre]
-    out["pre_locked"] = bool(np.all(circular_std(before[:, keep], axis=0) < std_max)
-                             and p_before.std() / p_before.mean() < cv_max)
+    out["pre_locked"] = bool(lock_windows(before, p_before, window, std_max, cv_max, keep)[2][-1])
     d = np.mod(after[:, keep] - pre[keep], 1.0)
     dist = np.where(np.isfinite(d), np.minimum(d, 1.0 - d), np.inf).max(axis=1)
     close = dist <= tolerance
@@ -281,12 +297,8 @@ def recovery(analysis: GaitAnalysis, at_s: float, ignore: tuple[int, ...] = (), 
         if close[c:c + window].all():
             out["returned_cycles"], out["returned_s"] = c, float(t_after[c] - at_s)
             break
-    n_win = len(after) - window + 1
-    ok = np.array([np.all(circular_std(after[k:k + window][:, keep], axis=0) < std_max)
-                   and p_after[k:k + window].std() / p_after[k:k + window].mean() < cv_max for k in range(n_win)])
-    if ok[-1]:
-        bad = np.flatnonzero(~ok)
-        c = int(bad[-1] + 1) if len(bad) else 0
+    c = _final_run_start(lock_windows(after, p_after, window, std_max, cv_max, keep)[2])
+    if c is not None:
         out["relocked_cycles"], out["relocked_s"] = c, float(t_after[c] - at_s)
     final = circular_mean(after[-window:], axis=0)
     out["final_phases"] = [float(v) if np.isfinite(v) else None for v in final]

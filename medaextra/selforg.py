@@ -182,9 +182,10 @@ class SelforgResult:
     aggregate: dict = field(default_factory=dict)
 
     def to_json(self) -> dict:
-        keep = ("seed", "locked", "gait_class", "convergence_cycles", "convergence_s", "speed_bl_s", "fell")
+        keep = ("seed", "locked", "gait_class", "convergence_cycles", "convergence_s", "speed_bl_s", "fell",
+                "recovery", "speed_after_bl_s")  # the last two with a perturbation only
         return {"params": {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(self.params).items()},
-                "seeds": [{k: s[k] for k in keep} for s in self.seeds], **self.aggregate}
+                "seeds": [{k: s[k] for k in keep if k in s} for s in self.seeds], **self.aggregate}
 
 
 def aggregate(seeds: list[dict]) -> dict:
