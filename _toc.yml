@@ -14,6 +14,7 @@ parts:
       - file: notebooks/07_online_adaptation
       - file: notebooks/08_gait
       - file: notebooks/09_self_organized_gait
+      - file: notebooks/10_emergence
   - caption: Back matter
     chapters:
       - file: book/original

@@ -110,8 +110,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=commands.cmd_mi_sweep)
 
     p = sub.add_parser("walk", help="walk online: CPG, premotor network, force feedback, dual-rate learner")
-    p.add_argument("--preset", choices=("thesis", "corrected"), default="thesis")
-    p.add_argument("--alpha", default="adaptive", help="'adaptive' (default) or a fixed feedback strength")
+    p.add_argument("--preset", choices=("thesis", "corrected", "selforg", "emergent"), default="thesis",
+                   help="controller preset (selforg and emergent run on compliant joints, emergent on compliant feet)")
+    p.add_argument("--alpha", default=None,
+                   help="'adaptive', a fixed feedback strength, or 0 (for emergent: every load coupling off); "
+                        "default: the preset's (adaptive for thesis and corrected)")
     p.add_argument("--seconds", type=_number(0.02, MAX_SECONDS), default=60.0, help="simulated seconds (default 60)")
     p.add_argument("--seed", type=_number(0, 2**63 - 1, integer=True), default=0,
                    help="seed of the force noise (and random initial phases)")
@@ -126,12 +129,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seeds", type=_number(1, 1000, integer=True), default=10,
                    help="number of seeds (runs seeds 1..N, N <= 1000; default 10)")
     p.add_argument("--alpha", default=None,
-                   help="0 (uncoupled control), a fixed value, or 'adaptive' (default: the selforg preset's fixed alpha)")
-    p.add_argument("--preset", choices=("selforg", "corrected"), default="selforg")
+                   help="0 (uncoupled control; for emergent every load coupling off), a fixed value, or 'adaptive' "
+                        "(default: the preset's fixed alpha)")
+    p.add_argument("--preset", choices=("selforg", "emergent", "corrected"), default="selforg",
+                   help="controller preset (default selforg; emergent: chapter 10's operating point on compliant feet)")
     p.add_argument("--neighbour", type=_number(0.0, 10.0), default=0.0,
                    help="Owaki-style neighbour-load gain (default 0: decoupled legs)")
     p.add_argument("--rule", choices=("local", "neighbour", "tegotae"), default=None,
-                   help="feedback rule (default: neighbour with --neighbour > 0, else local)")
+                   help="feedback rule (default: neighbour with --neighbour > 0, else the preset's)")
     p.add_argument("--weights", default=None, metavar="A,P,C",
                    help="tegotae rule: weights of the leg in front, the leg behind and the contralateral leg "
                         "(default 0.7,0.1,0.2)")

@@ -272,13 +272,25 @@ def _parse_alpha(text: str):
     return value
 
 
-def cmd_walk(args: argparse.Namespace) -> int:
-    from medaextra.control.controller import preset
-    from medaextra.experiments.walk import summary, walk
-    from medaextra.sim.physics import SimParams
+def _preset_alpha(name: str, text: str | None):
+    """``--alpha``: None (adaptive), a number, or, when not given, the preset's own alpha."""
+    from medaextra.control.presets import preset
 
-    params = preset(args.preset, alpha=_parse_alpha(args.alpha))
-    sim = SimParams(masses=args.masses)
+    return preset(name).alpha if text is None else _parse_alpha(text)
+
+
+def cmd_walk(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
+    from medaextra.control.presets import preset
+    from medaextra.experiments.walk import sim_for, summary, walk
+
+    alpha = _preset_alpha(args.preset, args.alpha)
+    params = preset(args.preset, alpha=alpha)
+    if alpha is None:
+        params = replace(params, alpha=None)  # adaptive, with the preset's rule
+    args.alpha = "adaptive" if alpha is None else f"{alpha:g}"
+    sim = sim_for(args.preset, masses=args.masses)
     _output(args.csv, args.force)
     record = walk(params, seconds=args.seconds, seed=args.seed, sim=sim,
                   progress=not args.quiet, label=f"walk {args.preset} alpha={args.alpha}")
@@ -302,16 +314,20 @@ def cmd_walk(args: argparse.Namespace) -> int:
 
 def cmd_selforg(args: argparse.Namespace) -> int:
     from medaextra.cache import ResultCache
+    from medaextra.control.presets import preset
     from medaextra.experiments import selforg
     from medaextra.settings import default_cache_dir
-    from medaextra.sim.physics import SOFT_FOOT_DAMPING_N_S_M, SOFT_FOOT_STIFFNESS_N_M
+    from medaextra.experiments.walk import SOFT_FEET
     from medaextra.workers import capped_jobs
 
     perturbation = tuple((kind, *_parse_leg_at(flag, value)) for kind, flag, values in
                          (("knock", "--knock", args.knock), ("disable", "--disable", args.disable))
                          for value in values)
-    rule = args.rule or ("neighbour" if args.neighbour else "local")
-    overrides = (("feedback.rule", rule), ("feedback.neighbour_gain", args.neighbour)) if rule != "local" else ()
+    rule = args.rule or ("neighbour" if args.neighbour else None)
+    overrides = (("feedback.rule", rule),) if rule else ()
+    if args.neighbour:
+        overrides += (("feedback.neighbour_gain", args.neighbour),)
+    rule = rule or preset(args.preset).feedback.rule
     if args.weights is not None:
         if rule != "tegotae":
             raise ValueError(f"--weights = {args.weights!r} is invalid: it needs --rule tegotae")
@@ -319,12 +335,10 @@ def cmd_selforg(args: argparse.Namespace) -> int:
                                 "feedback.contralateral_weight"), _parse_weights(args.weights)))
     if args.swing is not None:
         overrides += (("swing_s", args.swing),)
-    sim = (("foot_stiffness_n_m", SOFT_FOOT_STIFFNESS_N_M), ("foot_damping_n_s_m", SOFT_FOOT_DAMPING_N_S_M)) \
-        if args.soft_feet else ()
+    sim = SOFT_FEET if args.soft_feet else ()
     if args.friction is not None:
         sim += (("foot_friction", args.friction),)
-    alpha = {} if args.alpha is None else {"alpha": _parse_alpha(args.alpha)}
-    params = selforg.SelforgParams(preset=args.preset, **alpha, mi=args.mi,
+    params = selforg.SelforgParams(preset=args.preset, alpha=_preset_alpha(args.preset, args.alpha), mi=args.mi,
                                    seconds=args.seconds, compliant=not args.stiff,
                                    perturbation=perturbation, overrides=overrides, sim_overrides=sim,
                                    terrain=args.terrain, masses=args.masses)
@@ -336,7 +350,7 @@ def cmd_selforg(args: argparse.Namespace) -> int:
         ResultCache(cache)  # a cache path that is a file is an error now, not after the runs
     result = selforg.run_seeds(params, range(1, args.seeds + 1), jobs=jobs, scheduler=args.dask,
                                cache_dir=cache)
-    out = {"preset": params.preset, "rule": rule, **result.to_json()}
+    out = {"preset": params.preset, "rule": params.controller_params().feedback.rule, **result.to_json()}
     if args.json:
         print(_dump(out))
     else:

@@ -30,7 +30,7 @@ def test_fingerprint_changes_with_a_package_constant_and_with_shipped_data(tmp_p
     before = C.code_fingerprint(repo)
     assert C.code_fingerprint(repo) == before  # deterministic
     assert before == C.code_fingerprint(ROOT) == C.code_fingerprint()  # the same files, the same fingerprint
-    ctl = repo / "medaextra" / "control" / "controller.py"
+    ctl = repo / "medaextra" / "control" / "presets.py"
     text = ctl.read_text()
     assert "SELFORG_ALPHA: float = 0.03" in text
     ctl.write_text(text.replace("SELFORG_ALPHA: float = 0.03", "SELFORG_ALPHA: float = 0.031"))

@@ -2,7 +2,10 @@ import json
 import subprocess
 import sys
 
+import pandas as pd
+
 from medaextra import cli
+from medaextra.control.presets import EMERGENT_ALPHA
 from medaextra.data import synthetic
 
 
@@ -175,3 +178,32 @@ def test_selforg_knock_reports_recovery(capsys):
     assert "--knock = 'LF30' is invalid" in capsys.readouterr().err
     assert cli.main(["selforg", "--seeds", "1", "--disable", "LH@10"]) == 2
     assert "reference leg" in capsys.readouterr().err
+
+
+def test_selforg_emergent_preset_and_its_uncoupled_control(capsys):
+    base = ["selforg", "--preset", "emergent", "--seeds", "1", "--seconds", "6", "--no-cache", "--json"]
+    assert cli.main(base) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["preset"] == "emergent" and res["rule"] == "tegotae"
+    assert res["params"]["alpha"] == EMERGENT_ALPHA and res["params"]["mi"] is None
+    seed = res["seeds"][0]
+    assert len(seed["contact_duty_factor"]) == 6 and seed["alpha_final"] == [EMERGENT_ALPHA] * 6
+    assert cli.main(base + ["--alpha", "0"]) == 0
+    control = json.loads(capsys.readouterr().out)
+    assert control["params"]["alpha"] == 0.0 and control["seeds"][0]["alpha_final"] == [0.0] * 6
+    assert cli.main(base + ["--alpha", "adaptive", "--mi", "0.15"]) == 0
+    adaptive = json.loads(capsys.readouterr().out)["seeds"][0]["alpha_final"]
+    assert all(0.005 <= a <= 0.1 for a in adaptive) and len(set(adaptive)) > 1  # per-leg error-budget gains
+
+
+def test_walk_emergent_writes_the_measured_contacts(capsys, tmp_path):
+    out = tmp_path / "emergent.csv"
+    assert cli.main(["walk", "--preset", "emergent", "--seed", "3", "--seconds", "4", "--csv", str(out),
+                     "--json", "--quiet"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["alpha_final"] == [EMERGENT_ALPHA] * 6
+    frame = pd.read_csv(out)
+    for leg in ("RF", "LH"):
+        contact = frame[f"contact_{leg}"]  # the controller's: the filtered measured force above threshold
+        assert (contact == frame[f"foot_contact_{leg}"]).mean() > 0.85  # the raw one, a few ticks earlier
+        assert set(frame[f"contact_{leg}"]) == {0, 1}

@@ -6,6 +6,7 @@ import pytest
 from medaextra import legs
 from medaextra.body.masses import THESIS_SCENE_KG, mass_model
 from medaextra.control import controller as C
+from medaextra.control import presets as P
 from medaextra.control.cpg import period, so2_step
 from medaextra.control.feedback import FeedbackParams, ForceParams
 from medaextra.experiments import walk as E
@@ -16,14 +17,14 @@ def _ctl(p):
 
 
 def _thesis(**kw):
-    return replace(C.preset("thesis"), **kw)
+    return replace(P.preset("thesis"), **kw)
 
 
 def test_model_scale_and_threshold_are_the_originals():
-    m = C.build_model(C.preset("thesis"))
+    m = C.build_model(P.preset("thesis"))
     assert m.scale[0] == pytest.approx(0.032026, abs=1e-6) and m.threshold_n == pytest.approx(5.0)
     w = mass_model("insect").total_kg * 9.81
-    ins = C.build_model(C.preset("corrected"), masses="insect")
+    ins = C.build_model(P.preset("corrected"), masses="insect")
     assert ins.scale[0] * w / 3 == pytest.approx(1.0)
     assert ins.threshold_n == pytest.approx(5.0 * w / (THESIS_SCENE_KG * 9.81))  # the original's 5 N on its scene
     assert ins.dt_s == 0.01 and ins.duty.shape == (6,)
@@ -60,7 +61,7 @@ def test_learning_and_feedback_start_late():
 
 
 def test_the_step_is_pure():
-    p = C.preset("corrected", alpha=0.1)
+    p = P.preset("corrected", alpha=0.1)
     m = C.build_model(p)
     s0 = C.initial_state(p, m, np.random.default_rng(3))
     inputs = C.Sensing(force_n=np.full(6, 20.0), noise_n=np.zeros(6), t=3.5)
@@ -73,16 +74,16 @@ def test_the_step_is_pure():
 
 
 def test_identical_and_random_initial_phases():
-    s = _ctl(C.preset("thesis")).reset(np.random.default_rng(1))
+    s = _ctl(P.preset("thesis")).reset(np.random.default_rng(1))
     assert np.all(s.o == 0)
-    b = _ctl(C.preset("corrected"))
+    b = _ctl(P.preset("corrected"))
     s1 = b.reset(np.random.default_rng(1)).o.copy()
     s2 = b.reset(np.random.default_rng(2)).o.copy()
     assert not np.allclose(s1, s2) and np.all(np.hypot(s1[:, 0], s1[:, 1]) > 0.7)
 
 
 def test_online_kernel_switch_changes_the_targets():
-    bug = C.build_model(C.preset("thesis"))
+    bug = C.build_model(P.preset("thesis"))
     fixed = C.build_model(_thesis(online_kernel="trained"))
     o = bug.network.centers[:, 5]
     assert fixed.denominators is None and bug.denominators is not None
@@ -90,7 +91,7 @@ def test_online_kernel_switch_changes_the_targets():
 
 
 def test_short_closed_loop_run_is_bit_identical():
-    p = C.preset("corrected", alpha=None)
+    p = P.preset("corrected", alpha=None)
     a = E.walk(p, seconds=1.0, seed=5)
     b = E.walk(p, seconds=1.0, seed=5)
     for name in ("q", "foot_force", "base_pos", "targets"):
@@ -109,26 +110,26 @@ def test_params_validation_and_overrides():
     with pytest.raises(ValueError, match=r"ControllerParams\.force"):
         C.ControllerParams(force=ForceParams(stand_window_s=(0.5, 2.0)))  # ends after the targets start
     with pytest.raises(ValueError, match="preset.name"):
-        C.preset("fancy")
-    p = C.with_overrides(C.preset("selforg"), (("gate.mode", "none"), ("mi", 0.1), ("feedback.neighbour_gain", 0.2)))
+        P.preset("fancy")
+    p = P.with_overrides(P.preset("selforg"), (("gate.mode", "none"), ("mi", 0.1), ("feedback.neighbour_gain", 0.2)))
     assert p.gate.mode == "none" and p.mi == 0.1 and p.feedback.neighbour_gain == 0.2
-    assert p.gate.descent_m_s == C.preset("selforg").gate.descent_m_s  # the rest of the group stays
+    assert p.gate.descent_m_s == P.preset("selforg").gate.descent_m_s  # the rest of the group stays
     for bad in ("gate.shape", "gait", "mi.value"):
         with pytest.raises(ValueError, match=rf"with_overrides\.name = '{bad}'"):
-            C.with_overrides(p, ((bad, 1),))
+            P.with_overrides(p, ((bad, 1),))
     with pytest.raises(ValueError, match=r"GateParams\.mode"):
-        C.with_overrides(p, (("gate.mode", "sometimes"),))
+        P.with_overrides(p, (("gate.mode", "sometimes"),))
 
 
 def test_aligned_network_puts_the_hold_point_before_lift_off():
-    p = C.preset("selforg")
+    p = P.preset("selforg")
     net = C.build_model(p).network
     o = np.tile([np.cos(np.radians(130.0)), np.sin(np.radians(130.0))], (6, 1)) * 0.9
     np.testing.assert_allclose(net.phase(o), 0.70 - p.hold_lead, atol=0.03)  # straight-line strokes: duty 0.70
 
 
 def test_a_fixed_swing_time_lowers_the_stance_share_with_mi():
-    base = C.preset("selforg")
+    base = P.preset("selforg")
     assert base.swing_s is None and base.stance_duty == 0.70
     duties = []
     for mi in (0.02, 0.05, 0.1):
@@ -142,11 +143,11 @@ def test_a_fixed_swing_time_lowers_the_stance_share_with_mi():
     with pytest.raises(ValueError, match=r"ControllerParams\.swing_s.*stance share"):
         replace(base, mi=0.2, swing_s=0.3)  # longer than the 0.28-s period
     with pytest.raises(ValueError, match=r"ControllerParams\.swing_s.*trajectory='straight'"):
-        replace(C.preset("corrected"), swing_s=0.2)
+        replace(P.preset("corrected"), swing_s=0.2)
 
 
 def test_standing_normalisation_reads_one_at_the_own_load():
-    ctl = _ctl(replace(C.preset("selforg"), alpha=0.0, force=ForceParams(normalisation="standing", noise_n=0.0)))
+    ctl = _ctl(replace(P.preset("selforg"), alpha=0.0, force=ForceParams(normalisation="standing", noise_n=0.0)))
     ctl.reset(np.random.default_rng(0))
     load = np.array([20.0, 40.0, 25.0, 22.0, 41.0, 24.0])
     out = None
@@ -156,7 +157,7 @@ def test_standing_normalisation_reads_one_at_the_own_load():
 
 
 def test_knock_moves_a_cpg_half_a_cycle():
-    ctl = _ctl(replace(C.preset("selforg"), alpha=0.0))
+    ctl = _ctl(replace(P.preset("selforg"), alpha=0.0))
     ctl.reset(np.random.default_rng(2))
     before = ctl.state.o.copy()
     ctl.knock(3, 0.5)
@@ -179,7 +180,7 @@ def test_knock_moves_a_cpg_half_a_cycle():
 def test_neighbour_rule_pushes_a_loaded_leg_on():
     """alpha F_i - g sum_j F_j: with neighbours loaded, the leg's feedback is weaker than its own load
     alone would make it."""
-    base = replace(C.preset("selforg"), alpha=0.05, learning_start_s=0.0, targets_start_s=0.01,
+    base = replace(P.preset("selforg"), alpha=0.05, learning_start_s=0.0, targets_start_s=0.01,
                    force=ForceParams(normalisation="standing", stand_window_s=(0.0, 0.01), noise_n=0.0, window=1))
 
     def feedback(gain, load):

@@ -9,6 +9,7 @@ from medaextra import legs
 from medaextra.body.kinematics import forward
 from medaextra.body.masses import mass_model
 from medaextra.control import controller as C
+from medaextra.control import presets as P
 from medaextra.control import feedback as F
 
 
@@ -80,7 +81,7 @@ def test_hold_point_of_a_loaded_unit():
 
 
 def _selforg_model(**kw):
-    p = replace(C.preset("selforg"), alpha=0.0, **kw)
+    p = replace(P.preset("selforg"), alpha=0.0, **kw)
     return p, C.build_model(p)
 
 
@@ -122,7 +123,7 @@ def test_a_new_rule_is_one_function_and_one_name(monkeypatch):
         return alpha * (f_tilde - f_tilde.mean())
 
     monkeypatch.setitem(F.RULES, "crosstalk", crosstalk_drive)
-    p = replace(C.preset("corrected", alpha=0.2), feedback=F.FeedbackParams(rule="crosstalk"),
+    p = replace(P.preset("corrected", alpha=0.2), feedback=F.FeedbackParams(rule="crosstalk"),
                 force=F.ForceParams(noise_n=0.0), learning_start_s=0.0)
     ctl = C.Controller(p, C.build_model(p))
     ctl.reset(np.random.default_rng(0))

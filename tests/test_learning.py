@@ -39,3 +39,45 @@ def test_zero_error_decays_and_params_validated():
     np.testing.assert_allclose(alpha, 0.1 * 0.57 + 0.1 * 0.998)
     with pytest.raises(ValueError, match=r"DualRateParams\.a_slow"):
         DualRateParams(a_slow=1.0)
+
+
+def test_budget_gain_settles_where_the_error_meets_the_budget():
+    """With an error that grows with alpha, e(alpha) = e0 + k alpha, the gain's fixed point is
+    alpha* = (budget - e0) / k, whatever it starts from."""
+    from medaextra.control.learning import BudgetParams, budget_step
+
+    p = BudgetParams(budget=0.12, rate_per_s=1.0, memory_s=0.5, floor=0.0, ceiling=1.0)
+    e0, k = 0.08, 1.0
+    for start in (0.0, 0.2):
+        e_bar, alpha = np.full(6, e0), np.full(6, start)
+        for _ in range(200_000):
+            e_bar, alpha = budget_step(e_bar, alpha, e0 + k * alpha, p, 0.01)
+        np.testing.assert_allclose(alpha, (p.budget - e0) / k, atol=1e-6)
+        np.testing.assert_allclose(e_bar, p.budget, atol=1e-6)
+
+
+def test_budget_gain_stays_within_floor_and_ceiling():
+    from medaextra.control.learning import BudgetParams, budget_step
+
+    p = BudgetParams()
+    e_bar, alpha = np.zeros(6), np.zeros(6)
+    e_bar, alpha = budget_step(e_bar, alpha, np.zeros(6), p, 0.01)
+    assert np.all(alpha == p.floor)  # from 0 (before feedback starts): clipped up to the floor
+    for _ in range(5000):  # no error at all: up to the ceiling
+        e_bar, alpha = budget_step(e_bar, alpha, np.zeros(6), p, 0.01)
+    assert np.all(alpha == p.ceiling)
+    for _ in range(5000):  # always wrong: down to the floor
+        e_bar, alpha = budget_step(e_bar, alpha, np.ones(6), p, 0.01)
+    assert np.all(alpha == p.floor)
+    # the running mean is a first-order low-pass with time constant memory_s
+    e_bar, _ = budget_step(np.zeros(6), np.zeros(6), np.ones(6), p, 0.01)
+    assert e_bar[0] == pytest.approx(0.01 / p.memory_s)
+
+
+@pytest.mark.parametrize("field,value", [("budget", 0.0), ("budget", 1.5), ("rate_per_s", -1.0), ("memory_s", 0.0),
+                                         ("floor", -0.1), ("ceiling", 0.001), ("ceiling", float("nan"))])
+def test_budget_params_reject_bad_values(field, value):
+    from medaextra.control.learning import BudgetParams
+
+    with pytest.raises(ValueError, match=f"BudgetParams.{field}"):
+        BudgetParams(**{field: value})

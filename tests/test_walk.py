@@ -21,7 +21,7 @@ def test_open_loop_tripod_walks_forward(traj):
 
 
 def test_a_closed_loop_walk_and_its_summary():
-    from medaextra.control.controller import preset
+    from medaextra.control.presets import preset
     from medaextra.experiments.walk import Perturbation, summary, walk
 
     tr = walk(preset("corrected", alpha=0.1), seconds=4.0, seed=1, snapshots_at=(2.0,),
@@ -39,7 +39,7 @@ def test_a_varied_robot_really_walks_varied():
 
     from medaextra.body.masses import THESIS_SCENE_MASSES
     from medaextra.body.robot import RobotGeometry
-    from medaextra.control.controller import preset
+    from medaextra.control.presets import preset
     from medaextra.experiments.walk import walk
     from medaextra.sim.physics import SimParams
 

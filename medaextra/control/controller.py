@@ -10,21 +10,21 @@ six at once, in the original's order:
 4. the premotor network (:mod:`medaextra.control.premotor`): TC, CTr, FTi targets and the FP output;
 5. the forward model (:mod:`medaextra.control.forward_model`): P1 low-pass, P2 predicted contact ``G``;
 6. after ``learning_start_s``: measured contact ``c = F_bar > threshold``, error ``e = |G - c|``,
-   and the dual-rate learner (:mod:`medaextra.control.learning`) sets alpha for the next tick; with a
-   fixed alpha, alpha switches from 0 to that value at ``learning_start_s``.
+   and the dual-rate learner or the error-budget gain (:mod:`medaextra.control.learning`) sets alpha
+   for the next tick; with a fixed alpha, alpha switches from 0 to that value at ``learning_start_s``.
 
 :func:`controller_step` is a pure function of a frozen :class:`ControllerState`, this tick's
 :class:`Sensing`, a prebuilt :class:`ControllerModel` (network, duty factors, start state, contact
 threshold, force scale, tick: :func:`build_model`) and the :class:`ControllerParams`.
 :class:`Controller` is the thin stateful wrapper a rollout steps.
 
-:func:`preset` builds the ``thesis``, ``corrected`` and ``selforg`` parameter sets; every difference
-is a named field, so a chapter can switch one fix at a time (:func:`with_overrides`).
+:func:`medaextra.control.presets.preset` builds the named parameter sets; every difference is a
+named field, so a chapter can switch one fix at a time (:func:`medaextra.control.presets.with_overrides`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields, is_dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Literal
 
 import numpy as np
@@ -43,19 +43,16 @@ from medaextra.control.feedback import (
     lowered,
 )
 from medaextra.control.forward_model import ForwardModelParams, contact_error, forward_model_step
-from medaextra.control.learning import DualRateParams, dual_rate_step
+from medaextra.control.learning import BudgetParams, DualRateParams, budget_step, dual_rate_step
 from medaextra.control.networks import NETWORKS, ONLINE_KERNELS, network_for, online_denominators
 from medaextra.control.premotor import PremotorNetwork
 from medaextra.validation import check_choice, check_in_range, check_instance, invalid
 
 CONTROL_TICK_S: float = 0.01  # §2.1: one CPG step per 10-ms simulation step (ControllerParams.period_s)
 
-SELFORG_ALPHA: float = 0.03  # chapter 9: the fixed alpha of the selforg preset (its alpha scan)
-
-
 @dataclass(frozen=True, kw_only=True)
 class ControllerParams:
-    """Everything the per-leg modules need; :func:`preset` gives the named sets.
+    """Everything the per-leg modules need; :func:`medaextra.control.presets.preset` gives the named sets.
 
     Attributes
     ----------
@@ -70,7 +67,10 @@ class ControllerParams:
     forward_model : ForwardModelParams
     learner : DualRateParams
     alpha : float or None
-        None: adaptive (dual-rate learner); a number: fixed feedback strength.
+        None: adaptive (see ``adaptation``); a number: fixed feedback strength.
+    adaptation : ``"dual-rate"`` or ``"budget"``
+        The adaptive rule: the thesis's dual-rate learner (``learner``) or the error-budget gain (``budget``).
+    budget : BudgetParams
     learning_start_s : float
         Feedback and learning start here (§4.2: t > 3 s); alpha is 0 before.
     targets_start_s : float
@@ -104,6 +104,8 @@ class ControllerParams:
     forward_model: ForwardModelParams = field(default_factory=ForwardModelParams)
     learner: DualRateParams = field(default_factory=DualRateParams)
     alpha: float | None = None
+    adaptation: Literal["dual-rate", "budget"] = "dual-rate"  # the thesis's
+    budget: BudgetParams = field(default_factory=BudgetParams)
     learning_start_s: float = 3.0  # §4.2
     targets_start_s: float = 1.0  # §4.2
     force: ForceParams = field(default_factory=ForceParams)
@@ -124,6 +126,8 @@ class ControllerParams:
         check_instance(owner, "learner", self.learner, DualRateParams)
         if self.alpha is not None:
             check_in_range(owner, "alpha", self.alpha, 0.0, 10.0)
+        check_choice(owner, "adaptation", self.adaptation, ("dual-rate", "budget"))
+        check_instance(owner, "budget", self.budget, BudgetParams)
         check_in_range(owner, "learning_start_s", self.learning_start_s, 0.0, 3600.0)
         check_in_range(owner, "targets_start_s", self.targets_start_s, 0.0, 3600.0)
         check_instance(owner, "force", self.force, ForceParams)
@@ -158,50 +162,6 @@ class ControllerParams:
     @property
     def adaptive(self) -> bool:
         return self.alpha is None
-
-
-def preset(name: str, alpha: float | None = None) -> ControllerParams:
-    """The named parameter sets.
-
-    ``thesis``: the original as it ran (per-leg online kernel widths, inverted forward model, all CPGs
-    identical at (0, 0), the 15.6121 normalisation, the thesis network).
-    ``corrected``: the fixes of the original's discrepancies (§6), each a field: the trained kernel (bug 2),
-    the intended forward-model polarity (bug 3), random initial phases (bug 5), tripod-share force
-    normalisation (bug 13), and the corrected network (metric trajectories, centres over one period, bug 6).
-    ``selforg``: the corrected preset plus the ingredients chapter 9 studies one by one: MI 0.05,
-    straight-line stance strokes (duty 0.70), the hold point aligned to late stance, each leg's force
-    divided by its own standing load, the touch-down gate (hold + reset, the held foot descending at
-    0.1 m/s) and a fixed alpha of :data:`SELFORG_ALPHA` (pass ``alpha`` to change it; the simulator
-    should use compliant joints, ``Actuation(mode="spring")``).
-    """
-    base = ControllerParams(alpha=alpha)
-    if name == "thesis":
-        return base
-    if name == "corrected":
-        return replace(base, network="corrected", online_kernel="trained",
-                       forward_model=ForwardModelParams(polarity="intended"), initial_phases="random",
-                       force=ForceParams(normalisation="tripod"))
-    if name == "selforg":
-        return replace(preset("corrected", alpha=SELFORG_ALPHA if alpha is None else alpha), network="aligned",
-                       mi=0.05, force=ForceParams(normalisation="standing"),
-                       gate=GateParams(mode="hold+reset", descent_m_s=0.1), trajectory="straight")
-    raise invalid("preset", "name", name, "'thesis', 'corrected' or 'selforg'")
-
-
-def with_overrides(params: ControllerParams, overrides) -> ControllerParams:
-    """``params`` with ``(name, value)`` changes; a dotted name reaches into a group (``"gate.mode"``,
-    ``"feedback.neighbour_gain"``). An unknown name is an error naming it."""
-    for name, value in overrides:
-        params = _replace_path(params, str(name).split("."), value, str(name))
-    return params
-
-
-def _replace_path(obj, path: list[str], value, full: str):
-    known = {f.name for f in fields(obj)}
-    if path[0] not in known or (len(path) > 1 and not is_dataclass(getattr(obj, path[0]))):
-        raise invalid("with_overrides", "name", full, f"a field of {type(obj).__name__} ({', '.join(sorted(known))})")
-    new = value if len(path) == 1 else _replace_path(getattr(obj, path[0]), path[1:], value, full)
-    return replace(obj, **{path[0]: new})
 
 
 @dataclass(frozen=True)
@@ -264,6 +224,7 @@ class ControllerState:
     lp: np.ndarray  # (6,) P1 low-pass
     k_fast: np.ndarray  # (6,)
     k_slow: np.ndarray  # (6,)
+    error_mean: np.ndarray  # (6,) the error-budget gain's running mean error
     alpha: np.ndarray  # (6,)
     force_buffer: np.ndarray  # (6, window) raw (noisy) forces, newest last
     hold_time: np.ndarray  # (6,) s the gate has held the CPG
@@ -303,7 +264,7 @@ def initial_state(params: ControllerParams, model: ControllerModel, rng: np.rand
         orbit, per, _ = limit_cycle(params.mi)
         o = orbit[1 + (rng.uniform(0.0, 1.0, 6) * per).astype(int)].copy()
     z = np.zeros(6)
-    return ControllerState(o=o, a=np.zeros((6, 2)), lp=z.copy(), k_fast=z.copy(), k_slow=z.copy(), alpha=z.copy(),
+    return ControllerState(o=o, a=np.zeros((6, 2)), lp=z.copy(), k_fast=z.copy(), k_slow=z.copy(), error_mean=z.copy(), alpha=z.copy(),
                            force_buffer=np.zeros((6, params.force.window)), hold_time=z.copy(), stand_sum=z.copy(),
                            scale=model.scale.copy())
 
@@ -338,13 +299,15 @@ def controller_step(state: ControllerState, inputs: Sensing, model: ControllerMo
     lp, g = forward_model_step(state.lp, out[:, 3], params.forward_model)
     contact = (f_bar > model.threshold_n).astype(float)
     err = contact_error(g, contact)
-    kf, ks, alpha = state.k_fast, state.k_slow, state.alpha
+    kf, ks, e_mean, alpha = state.k_fast, state.k_slow, state.error_mean, state.alpha
     if t > params.learning_start_s:
-        if params.adaptive:
+        if params.adaptive and params.adaptation == "budget":
+            e_mean, alpha = budget_step(e_mean, alpha, err, params.budget, model.dt_s)
+        elif params.adaptive:
             kf, ks, alpha = dual_rate_step(kf, ks, err, params.learner)
         else:
             alpha = np.full(6, float(params.alpha))
-    new = ControllerState(o=o, a=a, lp=lp, k_fast=kf, k_slow=ks, alpha=alpha, force_buffer=buf,
+    new = ControllerState(o=o, a=a, lp=lp, k_fast=kf, k_slow=ks, error_mean=e_mean, alpha=alpha, force_buffer=buf,
                           hold_time=hold_time, stand_sum=stand_sum, scale=scale, stand_n=stand_n)
     return new, StepOutput(targets=targets, fp=out[:, 3], predicted=g, contact=contact, error=err,
                            force_bar=f_bar, force_tilde=f_tilde, feedback=feedback)

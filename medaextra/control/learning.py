@@ -1,4 +1,5 @@
-"""The dual-rate learner of the feedback strength alpha (thesis §3.2.4; §4.3 step 7 of the original).
+"""Adaptive feedback strength: the thesis's dual-rate learner (thesis §3.2.4; §4.3 step 7 of the original)
+and an error-budget gain (:class:`BudgetParams`, chapter 10).
 
 Two leaky integrators of the contact-prediction error ``e``, one fast and one slow::
 
@@ -51,3 +52,52 @@ def dual_rate_step(k_fast: np.ndarray, k_slow: np.ndarray, error: np.ndarray, pa
     kf = params.a_fast * np.asarray(k_fast, float) + params.b_fast * np.asarray(error, float)
     ks = params.a_slow * np.asarray(k_slow, float) + params.b_slow * np.asarray(error, float)
     return kf, ks, kf + ks
+
+
+@dataclass(frozen=True, kw_only=True)
+class BudgetParams:
+    """An error-budget gain (chapter 10): each leg's alpha grows while its contact-prediction error is
+    under a budget and shrinks above it, an integral term with a floor and a ceiling::
+
+        e_bar <- e_bar + (dt / memory_s) (e - e_bar)
+        alpha <- clip(alpha + rate_per_s dt (budget - e_bar), floor, ceiling)
+
+    Its fixed point is where the leg's mean error equals the budget, ``e_bar(alpha*) = budget``; it is
+    stable where the error grows with alpha (feedback that holds a CPG makes prediction and contact
+    disagree more), which chapter 10 measures. The thesis's dual-rate learner instead settles at
+    ``alpha* = 0.214 e_bar`` (:meth:`DualRateParams.fixed_point`), so more error asks for more feedback.
+
+    Attributes
+    ----------
+    budget : float
+        Mean error |G - c| per tick the gain aims at (chapter 10: the error of the emergent operating point).
+    rate_per_s : float
+        Integral gain, 1/s (alpha changes by at most ``rate_per_s x budget`` per second).
+    memory_s : float
+        Time constant of the running mean error, s (a few CPG cycles).
+    floor, ceiling : float
+        Bounds of alpha (it starts at the floor when feedback starts).
+    """
+
+    budget: float = 0.11  # chapter 10: the mean error of the emergent preset's fixed-alpha point (0.113)
+    rate_per_s: float = 0.2  # design choice: from the floor to alpha 0.03 in about 1-2 s of error-free steps
+    memory_s: float = 2.0  # design choice: about three CPG cycles at MI 0.1
+    floor: float = 0.005  # design choice: some own-load feedback always
+    ceiling: float = 0.1  # design choice: above chapter 9's alpha scan
+
+    def __post_init__(self) -> None:
+        owner = "BudgetParams"
+        check_in_range(owner, "budget", self.budget, 0.0, 1.0, low_open=True)
+        check_in_range(owner, "rate_per_s", self.rate_per_s, 0.0, 100.0)
+        check_in_range(owner, "memory_s", self.memory_s, 0.0, 3600.0, low_open=True)
+        check_in_range(owner, "floor", self.floor, 0.0, 10.0)
+        check_in_range(owner, "ceiling", self.ceiling, self.floor, 10.0)
+
+
+def budget_step(error_mean: np.ndarray, alpha: np.ndarray, error: np.ndarray, params: BudgetParams, dt_s: float
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """One error-budget update for any number of legs: returns (error_mean, alpha), each shape (6,)."""
+    e_bar = np.asarray(error_mean, float) + (dt_s / params.memory_s) * (np.asarray(error, float) - error_mean)
+    a = np.clip(np.asarray(alpha, float) + params.rate_per_s * dt_s * (params.budget - e_bar), params.floor,
+                params.ceiling)
+    return e_bar, a

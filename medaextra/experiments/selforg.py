@@ -31,12 +31,12 @@ from medaextra.analysis.gait import analyse, recovery
 from medaextra.body.masses import MASS_MODELS
 from medaextra.body.robot import BODY_LENGTH_M
 from medaextra.cache import CacheError, CacheWarning, ResultCache, code_fingerprint, json_ready
-from medaextra.control.controller import SELFORG_ALPHA, preset, with_overrides
+from medaextra.control.presets import PRESETS, SELFORG_ALPHA, preset, with_overrides
 from medaextra.control.cpg import MIN_OSCILLATING_MI
 from medaextra.control.networks import network_for
 from medaextra.control.premotor import PremotorNetwork
 from medaextra.experiments.results import SeedResult, SelforgResult
-from medaextra.experiments.walk import Perturbation, summary, walk
+from medaextra.experiments.walk import SIM_PRESETS, Perturbation, summary, walk
 from medaextra.sim.physics import Actuation, SimParams
 from medaextra.sim.terrain import Plane, Rough, Slope
 from medaextra.validation import (
@@ -64,9 +64,11 @@ class SelforgParams:
     Attributes
     ----------
     preset : str
-        Controller preset (:func:`medaextra.control.controller.preset`): ``selforg`` (default) or ``corrected``.
+        Controller preset (:func:`medaextra.control.presets.preset`): ``selforg`` (default), ``emergent``
+        (chapter 10, on compliant feet: :data:`medaextra.experiments.walk.SIM_PRESETS`) or ``corrected``.
     alpha : float or None
-        Feedback strength; None = the dual-rate learner; 0 = the uncoupled control.
+        Feedback strength; None = adaptive (the preset's ``adaptation``); 0 = the uncoupled control (for
+        ``emergent`` every load-driven coupling off, :func:`medaextra.control.presets.uncoupled`).
     mi : float or None
         CPG MI (None: the preset's).
     seconds : float
@@ -81,11 +83,12 @@ class SelforgParams:
     masses : str
         Mass model (:data:`medaextra.body.masses.MASS_MODELS`).
     sim_overrides : tuple of (field, value)
-        :class:`medaextra.sim.physics.SimParams` changes, for instance ``(("foot_friction", 1.0),)`` or
-        compliant feet ``(("foot_stiffness_n_m", 2e4), ("foot_damping_n_s_m", 600.0))``; JSON scalars.
+        :class:`medaextra.sim.physics.SimParams` changes on top of the preset's (:data:`medaextra.experiments.walk.SIM_PRESETS`),
+        for instance ``(("foot_friction", 1.0),)`` or compliant feet ``(("foot_stiffness_n_m", 2e4),
+        ("foot_damping_n_s_m", 600.0))``; JSON scalars.
     overrides : tuple of (field, value)
         Further :class:`medaextra.control.controller.ControllerParams` changes (ablations), dotted for a
-        group's field (``("gate.mode", "none")``, :func:`~medaextra.control.controller.with_overrides`);
+        group's field (``("gate.mode", "none")``, :func:`~medaextra.control.presets.with_overrides`);
         values are JSON scalars so that a cell can be keyed and cached.
     perturbation : tuple of (kind, leg, at_s)
         Knocks and disabled legs (:class:`medaextra.experiments.walk.Perturbation`); each seed then also
@@ -109,7 +112,7 @@ class SelforgParams:
 
     def __post_init__(self) -> None:
         owner = "SelforgParams"
-        check_choice(owner, "preset", self.preset, ("selforg", "corrected", "thesis"))
+        check_choice(owner, "preset", self.preset, PRESETS)
         if self.alpha is not None:
             check_in_range(owner, "alpha", self.alpha, 0.0, 10.0)
         if self.mi is not None:
@@ -170,7 +173,7 @@ class SelforgParams:
             if name not in known:
                 raise invalid("SelforgParams", "sim_overrides", name, f"a SimParams field ({', '.join(sorted(known))})")
         try:
-            return replace(base, **dict(self.sim_overrides))
+            return replace(base, **{**dict(SIM_PRESETS[self.preset]), **dict(self.sim_overrides)})
         except ValueError as exc:
             raise ValueError(f"SelforgParams.sim_overrides = {self.sim_overrides!r} is invalid: {exc}") from None
 

@@ -16,12 +16,31 @@ from medaextra.body.trajectories import JointTrajectory
 from medaextra.control.controller import Controller, ControllerParams, build_model
 from medaextra.control.premotor import PremotorNetwork
 from medaextra.legs import LEGS
-from medaextra.sim.physics import SimParams
+from medaextra.sim.physics import SOFT_FOOT_DAMPING_N_S_M, SOFT_FOOT_STIFFNESS_N_M, Actuation, SimParams
 from medaextra.sim.render import Snapshots
 from medaextra.sim.rollout import Command, Hold, OpenLoopGait, Progress, run
 from medaextra.sim.trace import Trace
 from medaextra.sim.world import Simulator
 from medaextra.validation import MAX_SECONDS, check_choice, check_finite, check_in_range, check_int
+
+SOFT_FEET: tuple = (("foot_stiffness_n_m", SOFT_FOOT_STIFFNESS_N_M), ("foot_damping_n_s_m", SOFT_FOOT_DAMPING_N_S_M))
+"""SimParams changes for compliant foot contacts (chapter 9: a stance foot that stays loaded)."""
+
+SIM_PRESETS: dict[str, tuple] = {"thesis": (), "corrected": (), "selforg": (), "emergent": SOFT_FEET}
+"""Per controller preset (:func:`medaextra.control.presets.preset`), the :class:`SimParams` ``(field, value)``
+changes it is meant to run with, besides the compliant joints of ``selforg`` and ``emergent``."""
+
+COMPLIANT_PRESETS: tuple[str, ...] = ("selforg", "emergent")
+"""Presets meant for compliant joints (``Actuation(mode="spring")``)."""
+
+
+def sim_for(preset: str, **changes) -> SimParams:
+    """The simulator a preset is meant for (:data:`SIM_PRESETS`, :data:`COMPLIANT_PRESETS`), with ``changes``
+    (SimParams fields) on top."""
+    check_choice("sim_for", "preset", preset, tuple(SIM_PRESETS))
+    base = {"actuation": Actuation(mode="spring")} if preset in COMPLIANT_PRESETS else {}
+    return SimParams(**{**base, **dict(SIM_PRESETS[preset]), **changes})
+
 
 PERTURBATIONS: tuple[str, ...] = ("knock", "disable")
 DISABLED_CTR_RAD: float = np.radians(60.0)  # a disabled leg: femur raised 60 deg, tibia folded to its limit

@@ -1,0 +1,42 @@
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from medaextra.control import presets as P
+from medaextra.control.controller import ControllerParams
+
+
+def test_every_named_preset_builds_and_an_unknown_one_names_them_all():
+    for name in P.PRESETS:
+        assert isinstance(P.preset(name), ControllerParams)
+    with pytest.raises(ValueError, match="'thesis', 'corrected', 'selforg', 'emergent'"):
+        P.preset("tripod")
+
+
+def test_emergent_is_selforg_at_the_operating_point():
+    s, e = P.preset("selforg"), P.preset("emergent")
+    assert e.mi == P.EMERGENT_MI and e.alpha == P.EMERGENT_ALPHA and e.swing_s == P.EMERGENT_SWING_S
+    assert e.feedback.rule == "tegotae"
+    assert e.feedback.neighbour_gain == pytest.approx(P.EMERGENT_ALPHA * P.EMERGENT_NEIGHBOUR_RATIO)
+    assert e.adaptation == "budget" and s.adaptation == "dual-rate"
+    # the rest is the selforg preset's
+    assert replace(e, mi=s.mi, alpha=s.alpha, swing_s=None, feedback=s.feedback, adaptation=s.adaptation) == s
+    assert 0.5 < e.stance_duty < 0.6  # a 0.2-s swing of a 0.45-s CPG period
+    assert P.preset("emergent", alpha=0.06).feedback.neighbour_gain == pytest.approx(0.06 * P.EMERGENT_NEIGHBOUR_RATIO)
+
+
+def test_emergent_alpha_zero_switches_every_load_coupling_off():
+    c = P.preset("emergent", alpha=0)
+    assert c.alpha == 0 and c.feedback.neighbour_gain == 0
+    assert c.gate.mode == "none" and c.gate.descent_m_s == 0
+    drive = c.feedback.drive(np.full(6, c.alpha), np.linspace(0.0, 3.0, 6))
+    assert np.all(drive == 0)
+    assert P.uncoupled(P.preset("emergent")) == c
+
+
+def test_with_overrides_reaches_into_groups_and_names_unknown_fields():
+    p = P.with_overrides(P.preset("emergent"), [("gate.mode", "hold"), ("mi", 0.15)])
+    assert p.gate.mode == "hold" and p.mi == 0.15
+    with pytest.raises(ValueError, match="gate.colour"):
+        P.with_overrides(p, [("gate.colour", 1)])
