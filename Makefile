@@ -19,7 +19,14 @@ TEST_BUILD  := _build/test
 TEST_CACHE  := $(CURDIR)/.cache/test
 BOOK_CACHE  := $(CURDIR)/.cache/book
 
-.PHONY: help venv book test check unit nbval book-test html-test lab lock refresh-notebooks clean
+.PHONY: help venv book test check unit nbval book-test html-test browser-test browser lab lock refresh-notebooks clean mathjax
+
+# MathJax is served from the built book itself (no CDN), so a book built and read offline shows typeset
+# math. It is fetched once from the npm registry (integrity-checked by npm) into .cache/ and copied into
+# the build's _static/ by Sphinx (html_static_path and mathjax_path in _config.yml).
+MATHJAX_VERSION := 3.2.2
+MATHJAX_STATIC  := .cache/mathjax-static
+MATHJAX         := $(MATHJAX_STATIC)/mathjax/tex-chtml.js
 
 help:
 	@echo "make book    build the whole book (executes notebooks; cached) -> _build/html/index.html"
@@ -38,7 +45,7 @@ venv: $(STAMP)
 
 # Jupyter Book's cache keys a notebook by its own code only; the fingerprint of the package, data and lock
 # file is kept beside it, and a change re-executes every notebook (results are never stale).
-book: venv
+book: venv $(MATHJAX)
 	@fp=$$($(PY) -m medaextra fingerprint); \
 	if [ -d _build/.jupyter_cache ] && [ "$$(cat _build/.fingerprint 2>/dev/null || true)" != "$$fp" ]; then \
 	  echo "book: the package, its data or the lock file changed since the last build: re-executing every notebook"; \
@@ -49,7 +56,7 @@ book: venv
 	@mv _build/.fingerprint.new _build/.fingerprint
 	@echo "book: $(CURDIR)/_build/html/index.html"
 
-test: venv unit nbval book-test html-test
+test: venv unit nbval book-test html-test browser-test
 
 check: venv
 	MEDAEXTRA_KIEL_DIR= $(PY) -m pytest -q -x -m "not book_html"
@@ -60,7 +67,7 @@ unit: venv
 nbval: venv
 	MEDAEXTRA_FAST=1 MEDAEXTRA_KIEL_DIR= MEDAEXTRA_CACHE_DIR=$(TEST_CACHE) $(PY) -m pytest $(NBVAL_FLAGS) notebooks
 
-book-test: venv
+book-test: venv $(MATHJAX)
 	rm -rf $(TEST_BUILD)
 	MEDAEXTRA_FAST=1 MEDAEXTRA_KIEL_DIR= MEDAEXTRA_CACHE_DIR=$(TEST_CACHE) \
 	  $(JB) build . --builder html --path-output $(TEST_BUILD) -n -W --keep-going
@@ -68,8 +75,29 @@ book-test: venv
 html-test: venv
 	MEDAEXTRA_BOOK_HTML=$(TEST_BUILD)/_build/html $(PY) -m pytest -m book_html tests/test_book_html.py
 
+# The fast test build in headless Chromium with the network off (tests/test_book_browser.py); the browser is
+# Debian's, installed here when missing (these machines run as root), the driver bindings from PyPI.
+BROWSER_STAMP := $(VENV)/.medaextra-browser-installed
+browser: $(BROWSER_STAMP)
+
+$(BROWSER_STAMP): requirements-browser.txt $(STAMP)
+	@if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	    echo "browser: installing chromium and chromium-driver (apt-get)"; \
+	    apt-get install -y -q chromium chromium-driver >/dev/null || { apt-get update -q >/dev/null && apt-get install -y -q chromium chromium-driver >/dev/null; }; \
+	  else echo "browser: Chromium is missing: install it with 'sudo apt-get install -y chromium chromium-driver'" >&2; exit 1; fi; fi
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements-browser.txt
+	@touch $(BROWSER_STAMP)
+
+browser-test: venv browser
+	MEDAEXTRA_BOOK_HTML=$(TEST_BUILD)/_build/html $(PY) -m pytest -m book_html tests/test_book_browser.py
+
+# JupyterLab refuses to start as root without --allow-root; these machines (and many containers) run as root.
+LAB_ARGS ?=
 lab: venv
-	$(VENV)/bin/jupyter lab notebooks
+	@root=""; if [ "$$(id -u)" = 0 ]; then root="--allow-root"; \
+	  echo "lab: running as root (as in many containers): starting JupyterLab with --allow-root"; fi; \
+	MEDAEXTRA_LIVE=1 exec $(VENV)/bin/jupyter lab $$root $(LAB_ARGS) notebooks
 
 # Re-run notebooks (fast mode) and keep only the outputs of NBVAL_CHECK_OUTPUT cells.
 refresh-notebooks: venv
@@ -78,6 +106,18 @@ refresh-notebooks: venv
 # Re-lock requirements.txt from the current environment (after changing pyproject.toml ranges).
 lock: venv
 	$(PY) -m pip freeze --exclude-editable | grep -v '^medaextra' > requirements.txt
+
+mathjax: $(MATHJAX)
+
+$(MATHJAX):
+	@command -v npm >/dev/null || { echo "mathjax: npm is needed once to fetch MathJax $(MATHJAX_VERSION) for offline math (apt-get install -y npm)" >&2; exit 1; }
+	rm -rf .cache/mathjax-pack $(MATHJAX_STATIC) && mkdir -p .cache/mathjax-pack $(MATHJAX_STATIC)/mathjax/output/chtml/fonts $(MATHJAX_STATIC)/mathjax/input/tex
+	cd .cache/mathjax-pack && npm pack --silent mathjax@$(MATHJAX_VERSION) >/dev/null && tar -xzf mathjax-$(MATHJAX_VERSION).tgz
+	cd .cache/mathjax-pack/package/es5 && cp -r a11y ui ../../../../$(MATHJAX_STATIC)/mathjax/ \
+	  && cp -r input/tex/extensions ../../../../$(MATHJAX_STATIC)/mathjax/input/tex/ \
+	  && cp -r output/chtml/fonts/woff-v2 ../../../../$(MATHJAX_STATIC)/mathjax/output/chtml/fonts/ \
+	  && cp tex-chtml.js ../../../../$(MATHJAX)
+	rm -rf .cache/mathjax-pack
 
 clean:
 	rm -rf _build .pytest_cache .cache notebooks/.cache .hypothesis

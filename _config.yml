@@ -50,6 +50,8 @@ launch_buttons:
   notebook_interface: jupyterlab
 
 sphinx:
+  local_extensions:
+    medaextra_book: book/_ext   # de-duplicates the page scripts (see the module)
   config:
     numfig: true
     numfig_secnum_depth: 0
@@ -58,3 +60,8 @@ sphinx:
     nb_merge_streams: true
     html_show_copyright: false
     html_last_updated_fmt: ""
+    html_context:
+      default_mode: auto   # light or dark after the reader's system (unset, the theme logs an error in every page)
+    # math offline: MathJax from the book's own _static/ (fetched by `make mathjax`), not from a CDN
+    html_static_path: [".cache/mathjax-static"]
+    mathjax_path: mathjax/tex-chtml.js

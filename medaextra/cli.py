@@ -121,7 +121,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--masses", default="thesis", help="mass model: thesis (default) or insect")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     p.add_argument("--csv", default=None, help="write the per-tick record to this CSV file")
-    p.add_argument("--force", action="store_true", help="replace an existing --csv file")
+    p.add_argument("--video", default=None, metavar="FILE",
+                   help="write a video (.mp4 or .webm): the robot from its right side beside a live gait diagram")
+    p.add_argument("--video-from", type=_number(0.0, MAX_SECONDS), default=0.0, metavar="S",
+                   help="start the video at S seconds (default 0: the whole walk)")
+    p.add_argument("--video-fps", type=_number(1.0, 100.0), default=20.0, help="video frames per second (default 20)")
+    p.add_argument("--force", action="store_true", help="replace an existing --csv or --video file")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=commands.cmd_walk)
 

@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
+from pathlib import Path
+
+from medaextra.validation import parse_leg_at, parse_weights
 
 
 def _dump(data) -> str:
@@ -292,8 +294,22 @@ def cmd_walk(args: argparse.Namespace) -> int:
     args.alpha = "adaptive" if alpha is None else f"{alpha:g}"
     sim = sim_for(args.preset, masses=args.masses)
     _output(args.csv, args.force)
-    record = walk(params, seconds=args.seconds, seed=args.seed, sim=sim,
-                  progress=not args.quiet, label=f"walk {args.preset} alpha={args.alpha}")
+    label = f"walk {args.preset} alpha={args.alpha}"
+    if args.video:
+        from medaextra.plots.video import CODECS, record as record_video
+
+        for bad, flag, value, need in ((Path(args.video).suffix.lower() not in CODECS, "--video", args.video,
+                                        f"end in {' or '.join(CODECS)}"), (args.video_from >= args.seconds, "--video-from",
+                                        args.video_from, f"be before the end ({args.seconds:g} s)")):
+            if bad:
+                raise ValueError(f"{flag} = {value!r} is invalid: must {need}")
+        _output(args.video, args.force)
+        record, _ = record_video(params, args.video, seconds=args.seconds, seed=args.seed, sim=sim, label=label,
+                                 windows=((args.video_from, args.seconds),), fps=args.video_fps, overwrite=args.force,
+                                 title=f"{args.preset}, seed {args.seed}", progress=not args.quiet)
+        print(f"wrote {args.video}", file=sys.stderr)
+    else:
+        record = walk(params, seconds=args.seconds, seed=args.seed, sim=sim, progress=not args.quiet, label=label)
     if args.csv:
         record.to_csv(args.csv, overwrite=args.force)
         print(f"wrote {args.csv} ({len(record.t)} ticks)", file=sys.stderr)
@@ -320,7 +336,7 @@ def cmd_selforg(args: argparse.Namespace) -> int:
     from medaextra.experiments.walk import SOFT_FEET
     from medaextra.workers import capped_jobs
 
-    perturbation = tuple((kind, *_parse_leg_at(flag, value)) for kind, flag, values in
+    perturbation = tuple((kind, *parse_leg_at(flag, value)) for kind, flag, values in
                          (("knock", "--knock", args.knock), ("disable", "--disable", args.disable))
                          for value in values)
     rule = args.rule or ("neighbour" if args.neighbour else None)
@@ -332,7 +348,7 @@ def cmd_selforg(args: argparse.Namespace) -> int:
         if rule != "tegotae":
             raise ValueError(f"--weights = {args.weights!r} is invalid: it needs --rule tegotae")
         overrides += tuple(zip(("feedback.anterior_weight", "feedback.posterior_weight",
-                                "feedback.contralateral_weight"), _parse_weights(args.weights)))
+                                "feedback.contralateral_weight"), parse_weights(args.weights)))
     if args.swing is not None:
         overrides += (("swing_s", args.swing),)
     sim = SOFT_FEET if args.soft_feet else ()
@@ -367,29 +383,5 @@ def cmd_selforg(args: argparse.Namespace) -> int:
     return 0
 
 
-def _parse_weights(text: str) -> tuple[float, float, float]:
-    """``A,P,C`` -> three finite numbers >= 0; a clear error otherwise."""
-    parts = text.split(",")
-    try:
-        values = tuple(float(v) for v in parts)
-    except ValueError:
-        values = ()
-    if len(values) != 3 or not all(math.isfinite(v) and v >= 0 for v in values):
-        raise ValueError(f"--weights = {text!r} is invalid: must be three numbers >= 0, e.g. 0.7,0.1,0.2")
-    return values
-
-
 def _fmt(value, spec: str) -> str:
     return "-" if value is None else format(value, spec)
-
-
-def _parse_leg_at(flag: str, value: str) -> tuple[str, float]:
-    """``LEG@SECONDS`` (e.g. ``LF@30``) -> ("LF", 30.0); a clear error otherwise."""
-    leg, sep, at = value.partition("@")
-    try:
-        when = float(at)
-    except ValueError:
-        raise ValueError(f"{flag} = {value!r} is invalid: must be LEG@SECONDS, e.g. LF@30") from None
-    if not math.isfinite(when) or when <= 0:
-        raise ValueError(f"{flag} = {value!r} is invalid: the time must be a finite number of seconds > 0")
-    return leg, when

@@ -16,6 +16,7 @@ from pathlib import Path
 import pandas as pd
 
 from medaextra.paths import repository_root
+from medaextra.plots.video import video_html
 from medaextra.settings import FAST_ENV, fast_mode
 
 REPORTED_PACKAGES: tuple[str, ...] = (
@@ -139,3 +140,30 @@ def refresh_reference_outputs(path: Path, timeout: int = 1200) -> int:
     nbformat.write(nb, tmp)
     tmp.replace(path)
     return sum(keeps_output(c) for c in nb.cells)
+
+
+class VideoClip:
+    """A video embedded in a notebook output (``<video>`` with the file inline); ``size_bytes`` is the
+    encoded file's size."""
+
+    def __init__(self, html: str, size_bytes: int, result=None):
+        self.html, self.size_bytes, self.result = html, size_bytes, result
+
+    def _repr_html_(self) -> str:
+        return self.html
+
+
+def video_settings() -> dict:
+    """Frame rate and picture size of the book's videos: smaller and fewer frames in fast mode."""
+    return {"fps": 10.0, "width": 256, "height": 144} if fast_mode() else {"fps": 20.0, "width": 384, "height": 224}
+
+
+def embed_video(make) -> VideoClip:
+    """Run ``make(path)`` (it writes a video to ``path``, e.g. :func:`medaextra.plots.video.record`) in a
+    temporary folder and return the clip to show; nothing is left on disk."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "clip.mp4"
+        result = make(path)
+        return VideoClip(video_html(path), path.stat().st_size, result)

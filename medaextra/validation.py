@@ -123,3 +123,27 @@ def check_all_positive(owner: str, field: str, values: Iterable[float]) -> None:
     for v in values:
         if not is_real(v) or not math.isfinite(float(v)) or v <= 0:
             raise invalid(owner, field, values, "all finite and > 0")
+
+
+def parse_weights(text: str) -> tuple[float, float, float]:
+    """``A,P,C`` (the command line's ``--weights``) -> three finite numbers >= 0; a clear error otherwise."""
+    parts = text.split(",")
+    try:
+        values = tuple(float(v) for v in parts)
+    except ValueError:
+        values = ()
+    if len(values) != 3 or not all(math.isfinite(v) and v >= 0 for v in values):
+        raise ValueError(f"--weights = {text!r} is invalid: must be three numbers >= 0, e.g. 0.7,0.1,0.2")
+    return values
+
+
+def parse_leg_at(flag: str, value: str) -> tuple[str, float]:
+    """``LEG@SECONDS`` (e.g. ``LF@30``) -> ("LF", 30.0); a clear error otherwise."""
+    leg, sep, at = value.partition("@")
+    try:
+        when = float(at)
+    except ValueError:
+        raise ValueError(f"{flag} = {value!r} is invalid: must be LEG@SECONDS, e.g. LF@30") from None
+    if not math.isfinite(when) or when <= 0:
+        raise ValueError(f"{flag} = {value!r} is invalid: the time must be a finite number of seconds > 0")
+    return leg, when

@@ -193,7 +193,7 @@ def test_selforg_emergent_preset_and_its_uncoupled_control(capsys):
     assert control["params"]["alpha"] == 0.0 and control["seeds"][0]["alpha_final"] == [0.0] * 6
     assert cli.main(base + ["--alpha", "adaptive", "--mi", "0.15"]) == 0
     adaptive = json.loads(capsys.readouterr().out)["seeds"][0]["alpha_final"]
-    assert all(0.005 <= a <= 0.1 for a in adaptive) and len(set(adaptive)) > 1  # per-leg error-budget gains
+    assert all(0.005 <= a <= 0.1 for a in adaptive) and len(set(adaptive)) == 1  # one shared error-budget gain
 
 
 def test_walk_emergent_writes_the_measured_contacts(capsys, tmp_path):
@@ -207,3 +207,21 @@ def test_walk_emergent_writes_the_measured_contacts(capsys, tmp_path):
         contact = frame[f"contact_{leg}"]  # the controller's: the filtered measured force above threshold
         assert (contact == frame[f"foot_contact_{leg}"]).mean() > 0.85  # the raw one, a few ticks earlier
         assert set(frame[f"contact_{leg}"]) == {0, 1}
+
+
+def test_walk_video_is_written_and_bad_video_options_fail_before_the_walk(capsys, tmp_path):
+    import imageio_ffmpeg
+
+    out = tmp_path / "walk.mp4"
+    assert cli.main(["walk", "--preset", "emergent", "--seconds", "1.2", "--video", str(out), "--video-from", "0.7",
+                     "--video-fps", "10", "--quiet"]) == 0
+    reader = imageio_ffmpeg.read_frames(str(out))
+    next(reader)
+    assert sum(1 for _ in reader) == 6  # 0.7 .. 1.2 s at 10 frames per second
+    assert "wrote" in capsys.readouterr().err
+    assert cli.main(["walk", "--seconds", "1", "--video", str(tmp_path / "walk.gif"), "--quiet"]) == 2
+    assert "must end in .mp4 or .webm" in capsys.readouterr().err
+    assert cli.main(["walk", "--seconds", "1", "--video", str(out), "--quiet"]) == 2  # exists, no --force
+    assert "already exists" in capsys.readouterr().err
+    assert cli.main(["walk", "--seconds", "1", "--video", str(tmp_path / "x.mp4"), "--video-from", "2", "--quiet"]) == 2
+    assert "--video-from" in capsys.readouterr().err and not (tmp_path / "x.mp4").exists()

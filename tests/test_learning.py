@@ -46,7 +46,7 @@ def test_budget_gain_settles_where_the_error_meets_the_budget():
     alpha* = (budget - e0) / k, whatever it starts from."""
     from medaextra.control.learning import BudgetParams, budget_step
 
-    p = BudgetParams(budget=0.12, rate_per_s=1.0, memory_s=0.5, floor=0.0, ceiling=1.0)
+    p = BudgetParams(budget=0.12, rate_per_s=1.0, memory_s=0.5, floor=0.0, ceiling=1.0, shared=False)
     e0, k = 0.08, 1.0
     for start in (0.0, 0.2):
         e_bar, alpha = np.full(6, e0), np.full(6, start)
@@ -75,9 +75,27 @@ def test_budget_gain_stays_within_floor_and_ceiling():
 
 
 @pytest.mark.parametrize("field,value", [("budget", 0.0), ("budget", 1.5), ("rate_per_s", -1.0), ("memory_s", 0.0),
-                                         ("floor", -0.1), ("ceiling", 0.001), ("ceiling", float("nan"))])
+                                         ("floor", -0.1), ("ceiling", 0.001), ("ceiling", float("nan")),
+                                         ("shared", 1)])
 def test_budget_params_reject_bad_values(field, value):
     from medaextra.control.learning import BudgetParams
 
     with pytest.raises(ValueError, match=f"BudgetParams.{field}"):
         BudgetParams(**{field: value})
+
+
+def test_shared_budget_gain_settles_where_the_legs_mean_error_meets_the_budget():
+    from medaextra.control.learning import BudgetParams, budget_step
+
+    p = BudgetParams(budget=0.12, rate_per_s=1.0, memory_s=0.5, floor=0.0, ceiling=1.0)
+    assert p.shared
+    e0, k = np.array([0.05, 0.02, 0.08, 0.05, 0.02, 0.08]), 1.0  # the middle legs err least
+    e_bar, alpha = e0.copy(), np.zeros(6)
+    for _ in range(200_000):
+        e_bar, alpha = budget_step(e_bar, alpha, e0 + k * alpha, p, 0.01)
+    np.testing.assert_allclose(alpha, (p.budget - e0.mean()) / k, atol=1e-6)  # one number for every leg
+    per_leg = BudgetParams(budget=0.12, rate_per_s=1.0, memory_s=0.5, floor=0.0, ceiling=1.0, shared=False)
+    e_bar, alpha = e0.copy(), np.zeros(6)
+    for _ in range(200_000):
+        e_bar, alpha = budget_step(e_bar, alpha, e0 + k * alpha, per_leg, 0.01)
+    np.testing.assert_allclose(alpha, (p.budget - e0) / k, atol=1e-6)  # the legs' gains spread apart

@@ -54,3 +54,24 @@ def test_claim_fails_the_build_naming_the_claim(monkeypatch):
     monkeypatch.setenv("MEDAEXTRA_FAST", "0")
     with pytest.raises(AssertionError):
         claim(False, "only the full build can show this", full_only=True)
+
+
+def test_embed_video_inlines_the_clip_and_leaves_nothing_behind(monkeypatch):
+    import numpy as np
+
+    from medaextra import notebook
+    from medaextra.plots.video import encode
+
+    seen = []
+
+    def make(path):
+        seen.append(path)
+        return encode([np.zeros((32, 48, 3), np.uint8)] * 3, path, fps=5)
+
+    clip = notebook.embed_video(make)
+    assert clip._repr_html_().startswith("<video") and clip.size_bytes > 0
+    assert clip.result == seen[0] and not seen[0].exists()
+    monkeypatch.setenv("MEDAEXTRA_FAST", "1")
+    assert notebook.video_settings()["fps"] < 20
+    monkeypatch.setenv("MEDAEXTRA_FAST", "0")
+    assert notebook.video_settings() == {"fps": 20.0, "width": 384, "height": 224}

@@ -62,7 +62,7 @@ class BudgetParams:
         e_bar <- e_bar + (dt / memory_s) (e - e_bar)
         alpha <- clip(alpha + rate_per_s dt (budget - e_bar), floor, ceiling)
 
-    Its fixed point is where the leg's mean error equals the budget, ``e_bar(alpha*) = budget``; it is
+    Its fixed point is where the mean error equals the budget, ``e_bar(alpha*) = budget``; it is
     stable where the error grows with alpha (feedback that holds a CPG makes prediction and contact
     disagree more), which chapter 10 measures. The thesis's dual-rate learner instead settles at
     ``alpha* = 0.214 e_bar`` (:meth:`DualRateParams.fixed_point`), so more error asks for more feedback.
@@ -77,6 +77,12 @@ class BudgetParams:
         Time constant of the running mean error, s (a few CPG cycles).
     floor, ceiling : float
         Bounds of alpha (it starts at the floor when feedback starts).
+    shared : bool
+        One gain for all legs, integrating the legs' mean error (the fixed-alpha scan's single alpha;
+        the legs then share one number, as the neighbour rule already shares their loads), or one gain
+        per leg from its own error. Chapter 10 measured the per-leg version first: the middle legs'
+        error stays under any budget the others can meet, so their gains climb and the legs' gains
+        spread apart.
     """
 
     budget: float = 0.11  # chapter 10: the mean error of the emergent preset's fixed-alpha point (0.113)
@@ -84,6 +90,7 @@ class BudgetParams:
     memory_s: float = 2.0  # design choice: about three CPG cycles at MI 0.1
     floor: float = 0.005  # design choice: some own-load feedback always
     ceiling: float = 0.1  # design choice: above chapter 9's alpha scan
+    shared: bool = True  # design choice (chapter 10): per-leg gains spread apart
 
     def __post_init__(self) -> None:
         owner = "BudgetParams"
@@ -92,12 +99,16 @@ class BudgetParams:
         check_in_range(owner, "memory_s", self.memory_s, 0.0, 3600.0, low_open=True)
         check_in_range(owner, "floor", self.floor, 0.0, 10.0)
         check_in_range(owner, "ceiling", self.ceiling, self.floor, 10.0)
+        if not isinstance(self.shared, bool):
+            raise ValueError(f"BudgetParams.shared = {self.shared!r} is invalid: must be True or False")
 
 
 def budget_step(error_mean: np.ndarray, alpha: np.ndarray, error: np.ndarray, params: BudgetParams, dt_s: float
                 ) -> tuple[np.ndarray, np.ndarray]:
-    """One error-budget update for any number of legs: returns (error_mean, alpha), each shape (6,)."""
+    """One error-budget update for any number of legs: returns (error_mean, alpha), each shape (6,)
+    (with ``shared``, every leg's alpha is the same number, driven by the legs' mean error)."""
     e_bar = np.asarray(error_mean, float) + (dt_s / params.memory_s) * (np.asarray(error, float) - error_mean)
-    a = np.clip(np.asarray(alpha, float) + params.rate_per_s * dt_s * (params.budget - e_bar), params.floor,
-                params.ceiling)
-    return e_bar, a
+    drive = np.full_like(e_bar, e_bar.mean()) if params.shared else e_bar
+    a = np.asarray(alpha, float)
+    a = np.full_like(a, a.mean()) if params.shared else a
+    return e_bar, np.clip(a + params.rate_per_s * dt_s * (params.budget - drive), params.floor, params.ceiling)

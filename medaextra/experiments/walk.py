@@ -154,7 +154,7 @@ class Perturbations:
 def walk(params: ControllerParams, seconds: float = 60.0, seed: int = 0, sim: SimParams | None = None,
          network: PremotorNetwork | None = None, geometry: RobotGeometry | None = None, progress: bool = False,
          label: str = "", snapshots_at: tuple[float, ...] = (), snapshot_view: str = "perspective",
-         perturbations: tuple[Perturbation, ...] = ()) -> Trace:
+         perturbations: tuple[Perturbation, ...] = (), hooks: tuple = ()) -> Trace:
     """The thesis's walking protocol: released on the floor at t = 0, joint targets from
     ``params.targets_start_s`` (1 s), feedback and learning from ``params.learning_start_s`` (3 s).
 
@@ -177,6 +177,8 @@ def walk(params: ControllerParams, seconds: float = 60.0, seed: int = 0, sim: Si
         Times (s) at which to take a picture (into ``trace.snapshots``).
     perturbations : tuple of Perturbation
         Knocks and disabled legs (applied at the first tick at or after their time).
+    hooks : tuple
+        Further rollout hooks (for instance :class:`medaextra.sim.render.Frames` for a video).
 
     Returns
     -------
@@ -198,10 +200,10 @@ def walk(params: ControllerParams, seconds: float = 60.0, seed: int = 0, sim: Si
     with Simulator(sp, geometry=geometry) as simulator:
         first = simulator.step()
         policy = ControllerPolicy(ctl, rng, simulator.pose, simulator.geometry)
-        hooks = [Perturbations(perturbations), Snapshots(snapshots_at, sp.control_dt_s, snapshot_view)]
+        every = [Perturbations(perturbations), Snapshots(snapshots_at, sp.control_dt_s, snapshot_view), *hooks]
         if progress:
-            hooks.append(Progress(n, label or "walk"))
-        return run(simulator, policy, n, hooks=hooks, start=first, label=label)
+            every.append(Progress(n, label or "walk"))
+        return run(simulator, policy, n, hooks=every, start=first, label=label)
 
 
 def summary(trace: Trace) -> dict:
@@ -220,13 +222,15 @@ TRIPOD_OFFSETS: tuple[float, ...] = (0.0, 0.5, 0.0, 0.5, 0.0, 0.5)
 
 def open_loop_walk(traj: JointTrajectory, period_s: float, seconds: float, offsets=TRIPOD_OFFSETS,
                    params: SimParams | None = None, settle_s: float = 0.5, snapshots_at: tuple[float, ...] = (),
-                   snapshot_view: str = "perspective", geometry: RobotGeometry | None = None) -> Trace:
+                   snapshot_view: str = "perspective", geometry: RobotGeometry | None = None,
+                   hooks: tuple = ()) -> Trace:
     """Release the robot on the floor and replay ``traj`` open loop with per-leg phase ``offsets``.
 
     The robot first stands ``settle_s`` in the pose of phase 0 (each leg at its offset); the walk
     (the returned trace, its clock and its start) begins after that, the phase advancing by
     ``dt / period_s`` per tick. Failures are flagged, not raised. Pictures are taken at the walking
-    times ``snapshots_at`` (s).
+    times ``snapshots_at`` (s); further rollout ``hooks`` (a video's :class:`medaextra.sim.render.Frames`)
+    run during the walk.
     """
     p = replace(params or SimParams(), mode="free", on_failure="flag")
     off = np.asarray(offsets, float)
@@ -234,4 +238,4 @@ def open_loop_walk(traj: JointTrajectory, period_s: float, seconds: float, offse
     with Simulator(p, geometry=geometry, pose=traj.at_leg_phases(off)) as sim:
         run(sim, Hold(), int(round(settle_s / dt)), record=())
         return run(sim, OpenLoopGait(traj, period_s, off), int(round(seconds / dt)),
-                   hooks=[Snapshots(snapshots_at, dt, snapshot_view)])
+                   hooks=[Snapshots(snapshots_at, dt, snapshot_view), *hooks])

@@ -71,3 +71,50 @@ def robot_pictures(mode: str = "free", views: tuple[str, ...] = ("perspective", 
     with Simulator(SimParams(mode=mode, masses=masses)) as sim:
         run(sim, Hold(), int(round(settle_s / sim.params.control_dt_s)), record=())
         return {v: snapshot(sim, width=width, height=height, **VIEWS[v]) for v in views}
+
+
+VIDEO_VIEW: dict = {"yaw_deg": 0.0, "pitch_deg": -12.0, "distance": 0.95}
+"""The side-tracking camera of :class:`Frames`: from the robot's right side, following the body and its heading."""
+
+
+class Frames:
+    """A hook taking a side-tracking picture (:data:`VIDEO_VIEW`, turned with the body's heading) every ``1 / fps`` s of simulated time
+    inside the ``windows`` (pairs of start and end times, s); ``frames`` (list of (height, width, 3)
+    uint8) and ``times`` (s) collect them.
+
+    Parameters
+    ----------
+    dt : float
+        Control tick, s.
+    fps : float
+        Pictures per simulated second (a video played at this rate runs in real time).
+    windows : sequence of (float, float)
+        Where to take pictures, s (default: the whole run).
+    width, height : int
+        Picture size, pixels (multiples of 16 encode without resizing).
+    """
+
+    def __init__(self, dt: float, fps: float = 20.0, windows=((0.0, float("inf")),), width: int = 384,
+                 height: int = 224):
+        if not 0 < fps <= 1.0 / dt:
+            raise invalid("Frames", "fps", fps, f"in (0, {1.0 / dt:g}] (one picture per tick at most)")
+        for name, v in (("width", width), ("height", height)):
+            if not isinstance(v, int) or not 16 <= v <= 4096:
+                raise invalid("Frames", name, v, "an integer number of pixels in [16, 4096]")
+        self.every = max(1, int(round(1.0 / (fps * dt))))
+        self.windows = tuple((float(a), float(b)) for a, b in windows)
+        self.width, self.height = width, height
+        self.frames: list[np.ndarray] = []
+        self.times: list[float] = []
+
+    def before(self, k, t, sim, policy) -> None:
+        pass
+
+    def after(self, k: int, t: float, sim: Simulator, obs: Observation) -> None:
+        if k % self.every == 0 and any(a <= t <= b for a, b in self.windows):
+            _, quat = sim.base_pose()
+            r = quat_to_matrix(quat)
+            heading = float(np.degrees(np.arctan2(r[1, 0], r[0, 0])))  # the camera turns with the body
+            view = {**VIDEO_VIEW, "yaw_deg": VIDEO_VIEW["yaw_deg"] + heading}
+            self.frames.append(snapshot(sim, width=self.width, height=self.height, **view))
+            self.times.append(float(t))
