@@ -59,7 +59,7 @@ book: venv $(MATHJAX)
 test: venv unit nbval book-test html-test browser-test
 
 check: venv
-	MEDAEXTRA_KIEL_DIR= $(PY) -m pytest -q -x -m "not book_html"
+	MEDAEXTRA_KIEL_DIR= $(PY) -m pytest -q -x -m "not book_html and not slow"
 
 unit: venv
 	MEDAEXTRA_KIEL_DIR= $(PY) -m pytest -m "not book_html"

@@ -3,6 +3,7 @@ import subprocess
 import sys
 
 import pandas as pd
+import pytest
 
 from medaextra import cli
 from medaextra.control.presets import EMERGENT_ALPHA
@@ -135,6 +136,7 @@ def test_walk_json_and_csv(capsys, tmp_path):
     assert "--alpha = 'strong' is invalid" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_selforg_json(capsys):
     assert cli.main(["selforg", "--seeds", "2", "--alpha", "0", "--seconds", "6", "--no-cache", "--json"]) == 0
     res = json.loads(capsys.readouterr().out)
@@ -180,6 +182,7 @@ def test_selforg_knock_reports_recovery(capsys):
     assert "reference leg" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_selforg_emergent_preset_and_its_uncoupled_control(capsys):
     base = ["selforg", "--preset", "emergent", "--seeds", "1", "--seconds", "6", "--no-cache", "--json"]
     assert cli.main(base) == 0

@@ -152,6 +152,7 @@ def test_json_output_is_strict_even_when_values_are_undefined():
 
 # ---- Ctrl-C --------------------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_ctrl_c_stops_cleanly():
     proc = subprocess.Popen([sys.executable, "-m", "medaextra", "walk", "--seconds", LONG, "--quiet"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

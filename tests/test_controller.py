@@ -128,6 +128,7 @@ def test_aligned_network_puts_the_hold_point_before_lift_off():
     np.testing.assert_allclose(net.phase(o), 0.70 - p.hold_lead, atol=0.03)  # straight-line strokes: duty 0.70
 
 
+@pytest.mark.slow
 def test_a_fixed_swing_time_lowers_the_stance_share_with_mi():
     base = P.preset("selforg")
     assert base.swing_s is None and base.stance_duty == 0.70

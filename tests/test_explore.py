@@ -18,6 +18,7 @@ def test_params_map_to_the_emergent_preset_and_reject_bad_values():
             X.ExploreParams(**{field: value})
 
 
+@pytest.mark.slow
 def test_the_widget_callback_runs_a_walk(monkeypatch):
     monkeypatch.setenv("MEDAEXTRA_FAST", "1")
     ui = X.Explorer(X.ExploreParams(seconds=5.0, seed=2))

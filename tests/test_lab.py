@@ -57,6 +57,7 @@ async def _run_cell(ws_url: str, code: str) -> str:
             return "".join(out)
 
 
+@pytest.mark.slow
 def test_make_lab_starts_lists_the_notebooks_and_runs_a_cell():
     port, token = _free_port(), secrets.token_hex(16)
     args = f"--no-browser --port={port} --ServerApp.ip=127.0.0.1 --IdentityProvider.token={token}"

@@ -41,6 +41,7 @@ def test_zero_error_decays_and_params_validated():
         DualRateParams(a_slow=1.0)
 
 
+@pytest.mark.slow
 def test_budget_gain_settles_where_the_error_meets_the_budget():
     """With an error that grows with alpha, e(alpha) = e0 + k alpha, the gain's fixed point is
     alpha* = (budget - e0) / k, whatever it starts from."""
@@ -84,6 +85,7 @@ def test_budget_params_reject_bad_values(field, value):
         BudgetParams(**{field: value})
 
 
+@pytest.mark.slow
 def test_shared_budget_gain_settles_where_the_legs_mean_error_meets_the_budget():
     from medaextra.control.learning import BudgetParams, budget_step
 

@@ -26,6 +26,7 @@ def test_thesis_preset_uses_window_8_and_both_methods_fit(thesis_training):
     np.testing.assert_allclose(out, tr.targets[5], atol=0.05)
 
 
+@pytest.mark.slow
 def test_best_window_is_the_computed_minimum(recording):
     traj, _ = thesis_trajectories(recording.thesis_loops)
     scan = PM.window_sweep(PM.training_targets(traj))

@@ -29,6 +29,7 @@ def short():
     return S.SelforgParams(seconds=6.0)
 
 
+@pytest.mark.slow
 def test_results_do_not_depend_on_the_number_of_workers(short):
     a = S.run_seeds(short, [2, 1], jobs=1)
     b = S.run_seeds(short, [1, 2], jobs=2)
@@ -36,6 +37,7 @@ def test_results_do_not_depend_on_the_number_of_workers(short):
     assert json.dumps([s.to_json() for s in a.seeds]) == json.dumps([s.to_json() for s in b.seeds])
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_same_results(short):
     pytest.importorskip("distributed")
     a = S.run_seeds(short, [1], jobs=1)
@@ -73,6 +75,7 @@ def test_sim_overrides_reach_the_simulator_and_bad_ones_are_named():
         S.SelforgParams(sim_overrides=[("foot_friction", 1.0)])
 
 
+@pytest.mark.slow
 def test_terrain_and_masses_reach_the_simulator():
     from medaextra.sim.terrain import Plane, Rough, Slope
 

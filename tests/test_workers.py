@@ -68,6 +68,7 @@ def test_a_killed_parent_leaves_no_orphan_workers():
             parent.kill()
 
 
+@pytest.mark.slow
 def test_sigterm_stops_selforg_and_its_workers(tmp_path):
     env = dict(os.environ, MEDAEXTRA_CACHE_DIR=str(tmp_path))
     cmd = [sys.executable, "-m", "medaextra", "selforg", "--seeds", "2", "--jobs", "2", "--seconds", "3000",
