@@ -154,11 +154,19 @@ def test_json_output_is_strict_even_when_values_are_undefined():
 
 @pytest.mark.slow
 def test_ctrl_c_stops_cleanly():
-    proc = subprocess.Popen([sys.executable, "-m", "medaextra", "walk", "--seconds", LONG, "--quiet"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(6.0)  # imports done, simulating
+    import select
+
+    proc = subprocess.Popen([sys.executable, "-m", "medaextra", "walk", "--seconds", LONG],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    seen, deadline = b"", time.time() + 120
+    while b"tick" not in seen and time.time() < deadline:  # the progress bar: imports done, simulating
+        ready, _, _ = select.select([proc.stderr], [], [], 1.0)
+        if ready:
+            seen += os.read(proc.stderr.fileno(), 4096)
+    assert b"tick" in seen, "the walk never started"
     proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=30)
+    out, err = proc.communicate(timeout=60)
+    err = (seen + err).decode()
     assert proc.returncode == 130 and "interrupted" in err and "Traceback" not in err
 
 
