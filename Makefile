@@ -44,7 +44,9 @@ $(STAMP): requirements.txt pyproject.toml
 venv: $(STAMP)
 
 # Jupyter Book's cache keys a notebook by its own code only; the fingerprint of the package, data and lock
-# file is kept beside it, and a change re-executes every notebook (results are never stale).
+# file is kept beside it, and a change re-executes every notebook (results are never stale). --all rewrites
+# every page, so a changed _config.yml reaches pages whose source did not change (executed notebooks still
+# come from the cache).
 book: venv $(MATHJAX)
 	@fp=$$($(PY) -m medaextra fingerprint); \
 	if [ -d _build/.jupyter_cache ] && [ "$$(cat _build/.fingerprint 2>/dev/null || true)" != "$$fp" ]; then \
@@ -52,7 +54,7 @@ book: venv $(MATHJAX)
 	  rm -rf _build/.jupyter_cache _build/jupyter_execute; \
 	fi; \
 	mkdir -p _build; echo "$$fp" > _build/.fingerprint.new
-	MEDAEXTRA_CACHE_DIR=$(BOOK_CACHE) $(JB) build . --builder html -n -W --keep-going
+	MEDAEXTRA_CACHE_DIR=$(BOOK_CACHE) $(JB) build . --all --builder html -n -W --keep-going
 	@mv _build/.fingerprint.new _build/.fingerprint
 	@echo "book: $(CURDIR)/_build/html/index.html"
 

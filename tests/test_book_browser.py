@@ -55,9 +55,11 @@ def browser():
 
 
 def pages(root: Path) -> list[Path]:
+    """Every page but the index, the search page and redirect stubs (the root index.html points to the
+    first chapter, which is checked itself)."""
     skip = {"genindex.html", "search.html"}
     return sorted(p for p in root.rglob("*.html") if p.name not in skip and "_static" not in p.parts
-                  and "_sources" not in p.parts)
+                  and "_sources" not in p.parts and 'http-equiv="refresh"' not in p.read_text(errors="replace")[:2000].lower())
 
 
 def _wait(driver, script: str, seconds: float = 20.0):
@@ -88,7 +90,8 @@ for (const m of math) {
     bad.push('formula not typeset: ' + m.textContent.slice(0, 60));
   }
 }
-const text = document.querySelector('main, article, body').innerText;
+const root = document.querySelector('main, article, body');
+const text = root ? root.innerText : '';
 const raw = text.match(/\$[^$\n]{1,80}\$|\\\([^\n]{1,80}?\\\)|\\\[[^\n]{1,80}?\\\]/);
 if (raw) bad.push('raw TeX left in the page: ' + raw[0]);
 return {bad: bad, math: math.length, typeset: typeset,
@@ -110,6 +113,7 @@ def test_the_network_is_off(browser):
     error = browser.execute_async_script(
         "const done = arguments[arguments.length - 1];"
         "fetch('https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-chtml.js').then(() => done(null), e => done(String(e)));")
+    browser.get_log("browser")  # drain: the refused fetch is logged as a console error, not a page's
     assert error, "the browser reached the network: the offline checks below would prove nothing"
 
 
