@@ -156,8 +156,11 @@ def test_json_output_is_strict_even_when_values_are_undefined():
 def test_ctrl_c_stops_cleanly():
     import select
 
+    # as from a terminal: a shell that starts a job in the background (`cmd &`) ignores SIGINT for it,
+    # and a Python started with SIGINT ignored never raises KeyboardInterrupt
     proc = subprocess.Popen([sys.executable, "-m", "medaextra", "walk", "--seconds", LONG],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     seen, deadline = b"", time.time() + 120
     while b"tick" not in seen and time.time() < deadline:  # the progress bar: imports done, simulating
         ready, _, _ = select.select([proc.stderr], [], [], 1.0)
