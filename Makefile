@@ -14,7 +14,12 @@ export PYTHONHASHSEED := 0
 
 NBVAL_FLAGS := --nbval-lax --nbval-current-env --nbval-cell-timeout=1200 \
                --nbval-sanitize-with tests/nbval_sanitize.cfg
+# Tests run on two worker processes (pytest-xdist); a notebook's cells stay together on one of them.
+XDIST       := -n 2
 TEST_BUILD  := _build/test
+# nbval's executed notebooks, handed to the test build so that each notebook runs once (tests/nbshare.py).
+NB_SHARE    := _build/nbval-executed
+FAST_ENV    = MEDAEXTRA_FAST=1 MEDAEXTRA_KIEL_DIR= MEDAEXTRA_CACHE_DIR=$(TEST_CACHE)
 # Result caches (medaextra.cache): one for the fast test runs, one for the full book; `make clean` removes both.
 TEST_CACHE  := $(CURDIR)/.cache/test
 BOOK_CACHE  := $(CURDIR)/.cache/book
@@ -64,15 +69,18 @@ check: venv
 	MEDAEXTRA_KIEL_DIR= $(PY) -m pytest -q -x -m "not book_html and not slow"
 
 unit: venv
-	MEDAEXTRA_KIEL_DIR= $(PY) -m pytest -m "not book_html"
+	MEDAEXTRA_KIEL_DIR= $(PY) -m pytest $(XDIST) -m "not book_html"
 
 nbval: venv
-	MEDAEXTRA_FAST=1 MEDAEXTRA_KIEL_DIR= MEDAEXTRA_CACHE_DIR=$(TEST_CACHE) $(PY) -m pytest $(NBVAL_FLAGS) notebooks
+	rm -rf $(NB_SHARE)
+	$(FAST_ENV) $(PY) -m pytest $(NBVAL_FLAGS) $(XDIST) --dist loadfile -p tests.nbshare --nb-share $(NB_SHARE) notebooks
 
+# The fast build, headless, failing on any warning. Notebooks that nbval has just run (same code, same
+# settings) come from its run; any other notebook is executed here.
 book-test: venv $(MATHJAX)
 	rm -rf $(TEST_BUILD)
-	MEDAEXTRA_FAST=1 MEDAEXTRA_KIEL_DIR= MEDAEXTRA_CACHE_DIR=$(TEST_CACHE) \
-	  $(JB) build . --builder html --path-output $(TEST_BUILD) -n -W --keep-going
+	$(FAST_ENV) $(PY) tests/nbshare.py seed $(NB_SHARE) $(TEST_BUILD)/_build/.jupyter_cache notebooks
+	$(FAST_ENV) $(JB) build . --builder html --path-output $(TEST_BUILD) -n -W --keep-going
 
 html-test: venv
 	MEDAEXTRA_BOOK_HTML=$(TEST_BUILD)/_build/html $(PY) -m pytest -m book_html tests/test_book_html.py

@@ -6,13 +6,18 @@
   ``kill -9`` of the command leaves no orphan computing for minutes;
 * workers ignore Ctrl-C; the parent turns Ctrl-C (and, through :func:`terminate_on_sigterm`,
   SIGTERM) into :class:`KeyboardInterrupt`, terminates the pool at once and re-raises;
-* ``jobs`` is capped at the cores this process may use (:func:`available_cores`).
+* ``jobs`` is capped at the cores this process may use (:func:`available_cores`);
+* the pool is kept for the next call with the same ``jobs`` (a notebook runs dozens of cells of a few
+  seeds each: starting workers, importing the package and preparing a controller in them cost about a
+  second a call). A failing or interrupted call ends it; :func:`shutdown` ends it on demand, and it ends
+  with the process.
 
 Results come back in the order of the items, whatever the number of workers.
 """
 
 from __future__ import annotations
 
+import atexit
 import ctypes
 import multiprocessing
 import os
@@ -61,17 +66,37 @@ def run_parallel(fn: Callable, items: Iterable, jobs: int) -> list:
     jobs, _ = capped_jobs(max(1, int(jobs)))
     if jobs == 1 or len(items) <= 1:
         return [fn(item) for item in items]
-    ctx = multiprocessing.get_context("spawn")
-    pool = ctx.Pool(min(jobs, len(items)), initializer=_worker_init, initargs=(os.getpid(),))
+    pool = _pool(jobs)
     try:
-        out = list(pool.imap(fn, items, chunksize=1))
+        return list(pool.imap(fn, items, chunksize=1))
     except BaseException:
-        pool.terminate()  # Ctrl-C, SIGTERM or a failing task: stop every worker now
-        pool.join()
+        shutdown()  # Ctrl-C, SIGTERM or a failing task: stop every worker now
         raise
-    pool.close()
-    pool.join()
-    return out
+
+
+_POOL: dict = {}  # "pool", "jobs", "pid": the kept pool, its size and the process that started it
+
+
+def _pool(jobs: int):
+    """The kept pool of ``jobs`` workers, started when there is none of that size in this process."""
+    if _POOL.get("jobs") == jobs and _POOL.get("pid") == os.getpid():
+        return _POOL["pool"]
+    shutdown()
+    ctx = multiprocessing.get_context("spawn")
+    _POOL.update(pool=ctx.Pool(jobs, initializer=_worker_init, initargs=(os.getpid(),)), jobs=jobs, pid=os.getpid())
+    return _POOL["pool"]
+
+
+def shutdown() -> None:
+    """Stop the kept worker processes of :func:`run_parallel`, if any (the next call starts new ones)."""
+    pool, pid = _POOL.pop("pool", None), _POOL.pop("pid", None)
+    _POOL.clear()
+    if pool is not None and pid == os.getpid():
+        pool.terminate()
+        pool.join()
+
+
+atexit.register(shutdown)
 
 
 class Terminated(KeyboardInterrupt):

@@ -85,3 +85,26 @@ def test_sigterm_stops_selforg_and_its_workers(tmp_path):
     finally:
         if proc.poll() is None:
             proc.kill()
+
+
+def test_the_pool_is_kept_between_calls_and_replaced_after_a_failure():
+    W.shutdown()
+    first = set(W.run_parallel(_pid_after, [0.2, 0.2], jobs=2))
+    assert len(first) == 2 and os.getpid() not in first  # two workers, not this process
+    assert set(W.run_parallel(_pid_after, [0.0, 0.0, 0.0], jobs=2)) <= first  # the same workers again
+    with pytest.raises(ZeroDivisionError):
+        W.run_parallel(_fail_on_zero, [1.0, 0.0], jobs=2)
+    assert not (set(W.run_parallel(_pid_after, [0.2, 0.2], jobs=2)) & first)  # a new pool after the failure
+    W.shutdown()
+    assert not any(_alive(k) for k in first)
+    assert W.run_parallel(math.sqrt, [9.0, 4.0], jobs=2) == [3.0, 2.0]  # and one after shutdown
+    W.shutdown()
+
+
+def _pid_after(seconds):
+    time.sleep(seconds)
+    return os.getpid()
+
+
+def _fail_on_zero(x):
+    return 1.0 / x

@@ -16,6 +16,7 @@ control tick. The free-running state turns clockwise in the (o1, o2) plane.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -148,6 +149,13 @@ def period(mi: float | None = None, params: CPGParams | None = None, transient: 
     params = params or CPGParams()
     if mi is not None:
         params = CPGParams(mi=mi, w_self=params.w_self, w_cross=params.w_cross, bias=params.bias)
+    return _period(params, transient, cycles, max_steps)
+
+
+@lru_cache(maxsize=256)
+def _period(params: CPGParams, transient: int, cycles: int, max_steps: int) -> float:
+    """:func:`period`, computed once per process for each set of arguments (a pure function of them;
+    the controllers ask for it at every parameter check and every seed)."""
     guess = 2 * np.pi / max(np.arctan2(params.w_cross + params.mi, params.w_self), 1e-3)
     n = transient + int((cycles + 2) * guess * 1.5) + 10
     o1 = run(n, params)[transient:, 0]
@@ -187,14 +195,22 @@ def limit_cycle(mi: float = 0.1, cpg: CPGParams | None = None, transient: int = 
     -------
     o : array, shape (m, 2)
         Consecutive states; ``o[0, 0] < 0 <= o[1, 0]`` (an upward zero crossing of o1 follows o[0]).
+        Read-only: computed once per process and shared (copy it to change it).
     period_steps : float
     t0 : float
         Fractional step index (relative to ``o``) of that zero crossing, in (0, 1].
     """
-    cp = cpg or CPGParams(mi=mi)
+    return _limit_cycle(cpg or CPGParams(mi=mi), transient, cycles)
+
+
+@lru_cache(maxsize=64)
+def _limit_cycle(cp: CPGParams, transient: int, cycles: int) -> tuple[np.ndarray, float, float]:
+    """:func:`limit_cycle`, computed once per process for each set of arguments; the states come back
+    read-only, as they are shared by every caller."""
     per = period(params=cp)
     n = transient + int(np.ceil((cycles + 2) * per)) + 2
     o = run(n, cp)[transient:]
     up = int(np.flatnonzero((o[:-1, 0] < 0) & (o[1:, 0] >= 0))[0])
     o = o[up:]
+    o.setflags(write=False)
     return o, per, float(o[0, 0] / (o[0, 0] - o[1, 0]))

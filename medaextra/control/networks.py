@@ -9,6 +9,8 @@ online-kernel choice (bug 2).
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from medaextra.body.trajectories import (
@@ -62,11 +64,24 @@ def aligned_network(mi: float, hold_angle_deg: float, hold_lead: float, trajecto
     """The corrected trajectories (``"insect"``: the metric loops of ``recording``; ``"straight"``:
     straight-line stance strokes with stance share ``duty``) trained in closed form at ``mi``, each
     leg's centres shifted so that the CPG angle ``hold_angle_deg`` sits ``hold_lead`` cycles before its
-    lift-off."""
+    lift-off.
+
+    The ``"straight"`` networks depend on these numbers only: each is trained once per process and
+    shared, with read-only arrays."""
     if trajectory == "straight":
-        traj = straight_line_trajectories(duty=duty)
-    else:
-        traj = metric_trajectories((recording or analyse_recording()).loops)
+        return _straight_network(float(mi), float(hold_angle_deg), float(hold_lead), float(duty))
+    return _aligned(metric_trajectories((recording or analyse_recording()).loops), mi, hold_angle_deg, hold_lead)
+
+
+@lru_cache(maxsize=32)
+def _straight_network(mi: float, hold_angle_deg: float, hold_lead: float, duty: float) -> PremotorNetwork:
+    net = _aligned(straight_line_trajectories(duty=duty), mi, hold_angle_deg, hold_lead)
+    for a in (net.centers, net.weights):
+        a.setflags(write=False)
+    return net
+
+
+def _aligned(traj, mi: float, hold_angle_deg: float, hold_lead: float) -> PremotorNetwork:
     offsets = [phase_offset_for(hold_angle_deg, float(d) - hold_lead, mi) for d in traj.duty_factor]
     return train(traj, centers="uniform", mi=mi, phase_offset=offsets, preset="aligned").closed
 
@@ -74,7 +89,7 @@ def aligned_network(mi: float, hold_angle_deg: float, hold_lead: float, trajecto
 def network_for(params) -> PremotorNetwork:
     """The network a :class:`~medaextra.control.controller.ControllerParams` names: a shipped one
     (``network="thesis"`` or ``"corrected"``, read from ``data/derived``) or, for ``"aligned"``, one
-    trained now (:func:`aligned_network`, about a second)."""
+    trained for it (:func:`aligned_network`)."""
     if params.network == "aligned":
         return aligned_network(params.mi, params.hold_angle_deg, params.hold_lead, params.trajectory,
                                duty=params.stance_duty)

@@ -25,6 +25,7 @@ import json
 import time
 import zipfile
 from dataclasses import asdict, dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -87,8 +88,12 @@ class PremotorNetwork:
 
     def phase(self, o: np.ndarray) -> np.ndarray:
         """Target phase (cycles, [0, 1)) the network associates with CPG states ``o`` (..., 6, 2);
-        see :func:`centre_phase`."""
-        return centre_phase(o, self.centers)
+        see :func:`centre_phase` (its centre angles are prepared on the first call)."""
+        return self._phase_table(o)
+
+    @cached_property
+    def _phase_table(self) -> PhaseTable:
+        return PhaseTable.of(self.centers)
 
     def predict(self, o: np.ndarray, denominators: np.ndarray | None = None) -> np.ndarray:
         """Outputs for CPG states ``o`` of shape (..., 6, 2): shape (..., 6, 4).
@@ -107,21 +112,43 @@ class PremotorNetwork:
 
 def centre_phase(o: np.ndarray, centers: np.ndarray) -> np.ndarray:
     """Target phase (cycles, [0, 1)) of CPG states ``o`` (..., 6, 2) for centres ``centers`` (6, N, 2)
-    laid out in time (centre k stands for sample k): the CPG angle located between the centres' angles."""
-    c = np.asarray(centers, float)
-    n = c.shape[1]
-    ang_c = np.unwrap(np.arctan2(c[..., 1], c[..., 0]), axis=-1)
-    direction = np.sign(ang_c[:, -1] - ang_c[:, 0])
-    o = np.asarray(o, float)
-    ang = np.arctan2(o[..., 1], o[..., 0])
-    out = np.empty(ang.shape)
-    fp = np.arange(n + 1, dtype=float)
-    for i in range(c.shape[0]):
-        a = direction[i] * ang_c[i]
-        xp = np.r_[a, a[0] + 2 * np.pi]  # close the cycle: after centre N-1 comes centre 0
-        x = a[0] + np.mod(direction[i] * ang[..., i] - a[0], 2 * np.pi)
-        out[..., i] = np.interp(x, xp, fp) / n
-    return np.mod(out, 1.0)
+    laid out in time (centre k stands for sample k): the CPG angle located between the centres' angles.
+
+    A network evaluates the same with its centres' angles prepared once (:class:`PhaseTable`)."""
+    return PhaseTable.of(centers)(o)
+
+
+@dataclass(frozen=True, eq=False)
+class PhaseTable:
+    """The centres' side of :func:`centre_phase`, prepared once: per leg the turning direction
+    (+-1) and the unwrapped centre angles closed into a cycle (rad, shape (N + 1,); after centre
+    N - 1 comes centre 0). Calling it on CPG states ``o`` (..., 6, 2) gives their target phase."""
+
+    direction: np.ndarray  # (6,)
+    angles: tuple  # 6 arrays, shape (N + 1,), rad
+    samples: np.ndarray  # 0 .. N
+
+    @classmethod
+    def of(cls, centers: np.ndarray) -> PhaseTable:
+        """The table of centres ``centers``, shape (6, N, 2)."""
+        c = np.asarray(centers, float)
+        ang_c = np.unwrap(np.arctan2(c[..., 1], c[..., 0]), axis=-1)
+        direction = np.sign(ang_c[:, -1] - ang_c[:, 0])
+        angles = []
+        for i in range(c.shape[0]):
+            a = direction[i] * ang_c[i]
+            angles.append(np.r_[a, a[0] + 2 * np.pi])
+        return cls(direction=direction, angles=tuple(angles), samples=np.arange(c.shape[1] + 1, dtype=float))
+
+    def __call__(self, o: np.ndarray) -> np.ndarray:
+        o = np.asarray(o, float)
+        n = len(self.samples) - 1
+        ang = np.arctan2(o[..., 1], o[..., 0])
+        out = np.empty(ang.shape)
+        for i, xp in enumerate(self.angles):
+            x = xp[0] + np.mod(self.direction[i] * ang[..., i] - xp[0], 2 * np.pi)
+            out[..., i] = np.interp(x, xp, self.samples) / n
+        return np.mod(out, 1.0)
 
 
 def training_targets(traj: JointTrajectory) -> np.ndarray:

@@ -230,7 +230,7 @@ class Simulator:
         vel = np.zeros(18) if velocities is None else np.asarray(velocities, float).ravel()
         if a.mode == "spring":
             self.call(pb.setJointMotorControlArray, self.robot, self._joint_list, pb.VELOCITY_CONTROL,
-                       targetVelocities=[float(v) for v in vel], forces=[self._damper] * 18)
+                       targetVelocities=vel.tolist(), forces=[self._damper] * 18)
             return
         for jid, q, v in zip(self._joint_list, targets.ravel(), vel):
             self.call(pb.setJointMotorControl2, self.robot, jid, pb.POSITION_CONTROL,
@@ -283,10 +283,10 @@ class Simulator:
     def _apply_spring(self) -> None:
         pb = self._pb
         states = self.call(pb.getJointStates, self.robot, self._joint_list)
-        q = np.fromiter((st[0] for st in states), float, 18)
+        q = np.array([st[0] for st in states])
         tau = np.clip(self._spring * (self.targets.ravel() - q), -self._tau_max, self._tau_max)
         self.call(pb.setJointMotorControlArray, self.robot, self._joint_list, pb.TORQUE_CONTROL,
-                   forces=[float(v) for v in tau])
+                   forces=tau.tolist())
 
     def step_bare(self, n_ticks: int) -> None:
         """Advance ``n_ticks`` ticks with the current targets and no sensing (benchmark baseline)."""
