@@ -15,7 +15,7 @@ import numpy as np
 from medaextra.analysis.footfalls import footfalls
 from medaextra.analysis.gait import analyse
 from medaextra.control.feedback import RULES
-from medaextra.control.presets import EMERGENT_ALPHA, EMERGENT_MI, EMERGENT_NEIGHBOUR_RATIO, preset
+from medaextra.control.presets import EMERGENT_ALPHA, EMERGENT_MI, neighbour_gain_for, preset
 from medaextra.experiments.walk import sim_for
 from medaextra.legs import LEGS
 from medaextra.notebook import VideoClip, embed_video, video_settings
@@ -63,7 +63,7 @@ class ExploreParams:
 
     def controller_params(self):
         p = replace(preset("emergent", alpha=self.alpha), mi=self.mi)
-        gain = 0.0 if self.alpha == 0 or self.rule == "local" else round(self.alpha * EMERGENT_NEIGHBOUR_RATIO, 6)
+        gain = 0.0 if self.alpha == 0 or self.rule == "local" else neighbour_gain_for(self.alpha)
         return replace(p, feedback=replace(p.feedback, rule=self.rule, neighbour_gain=gain))
 
 

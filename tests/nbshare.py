@@ -12,8 +12,8 @@ environment; a notebook whose code changed since nbval ran does not match its ca
 keys a notebook by its code cells) and is executed by the build as usual. Either way the build shows
 outputs of the code as it is.
 
-Outputs are nbval's: its streams are merged per name within a cell (stdout, then stderr), the only
-difference from the build's own execution.
+The outputs are those nbval's kernel sent, with each cell's streams merged per name, as the build
+merges them too (MyST-NB's ``merge_streams``).
 """
 
 from __future__ import annotations
@@ -43,6 +43,7 @@ def _write_atomic(path: Path, text: str) -> None:
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

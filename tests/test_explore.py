@@ -3,13 +3,14 @@
 import pytest
 
 from medaextra import explore as X
+from medaextra.control.presets import EMERGENT_NEIGHBOUR_RATIO
 
 
 def test_params_map_to_the_emergent_preset_and_reject_bad_values():
     p = X.ExploreParams(mi=0.15, alpha=0.03, rule="tegotae")
     cp = p.controller_params()
     assert cp.mi == 0.15 and cp.alpha == 0.03 and cp.feedback.rule == "tegotae"
-    assert cp.feedback.neighbour_gain == pytest.approx(0.03 * X.EMERGENT_NEIGHBOUR_RATIO)
+    assert cp.feedback.neighbour_gain == pytest.approx(0.03 * EMERGENT_NEIGHBOUR_RATIO)
     assert X.ExploreParams(rule="local").controller_params().feedback.neighbour_gain == 0
     control = X.ExploreParams(alpha=0.0).controller_params()
     assert control.gate.mode == "none" and control.feedback.neighbour_gain == 0

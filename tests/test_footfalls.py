@@ -63,3 +63,16 @@ def test_swings_per_cycle_counts_each_commanded_cycle():
     np.testing.assert_allclose(share[[1, 2, 3]], [1.0, 0.0, 1.0])
     assert share[0] == 1 - (counts[0] == 2).sum() / n
     assert np.isnan(footfalls.clean_share([np.zeros(0, int)])[0])
+
+
+def test_duty_factor_is_the_contact_share_and_nan_without_ticks():
+    import warnings
+
+    contact = np.zeros((4, 6), bool)
+    contact[:3, 0] = True
+    contact[:, 5] = True
+    assert np.array_equal(footfalls.duty_factor(contact), [0.75, 0, 0, 0, 0, 1.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # an empty window is undefined, quietly: no numpy warning
+        empty = footfalls.duty_factor(contact[4:])
+    assert empty.shape == (6,) and np.isnan(empty).all()

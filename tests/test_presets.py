@@ -40,3 +40,16 @@ def test_with_overrides_reaches_into_groups_and_names_unknown_fields():
     assert p.gate.mode == "hold" and p.mi == 0.15
     with pytest.raises(ValueError, match="gate.colour"):
         P.with_overrides(p, [("gate.colour", 1)])
+
+
+def test_the_neighbour_gain_reads_the_same_in_the_preset_the_study_and_the_explorer():
+    from medaextra.experiments import emergence as E
+    from medaextra.explore import ExploreParams
+
+    for a in (0.015, 0.03, 0.07):
+        g = P.neighbour_gain_for(a)
+        assert g == round(a / 3, 6)
+        assert P.preset("emergent", alpha=a).feedback.neighbour_gain == g
+        assert E.cell(alpha=a).controller_params().feedback.neighbour_gain == g
+        assert ExploreParams(alpha=a).controller_params().feedback.neighbour_gain == g
+    assert P.neighbour_gain_for(0.03, 1.0) == 0.03

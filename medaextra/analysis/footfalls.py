@@ -197,8 +197,12 @@ def clean_share(counts: list[np.ndarray]) -> np.ndarray:
 
 
 def duty_factor(contact: np.ndarray) -> np.ndarray:
-    """Fraction of ticks in contact per leg, shape (6,)."""
-    return np.asarray(contact, float).mean(axis=0)
+    """Fraction of ticks in contact per leg, shape (6,), from contacts of shape (ticks, 6); NaN for
+    every leg when there are no ticks (e.g. a run that fell before the window it is asked about)."""
+    c = np.asarray(contact, float)
+    if c.shape[0] == 0:
+        return np.full(c.shape[1:], np.nan)
+    return c.mean(axis=0)
 
 
 def synthetic_contact(phases_cycles, period_s: float, duty: float, seconds: float, dt: float = 0.01,

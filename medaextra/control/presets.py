@@ -59,9 +59,15 @@ def preset(name: str, alpha: float | None = None) -> ControllerParams:
     if name == "emergent":
         a = EMERGENT_ALPHA if alpha is None else alpha
         p = replace(preset("selforg", alpha=a), mi=EMERGENT_MI, swing_s=EMERGENT_SWING_S, adaptation="budget",
-                    feedback=FeedbackParams(rule="tegotae", neighbour_gain=round(a * EMERGENT_NEIGHBOUR_RATIO, 6)))
+                    feedback=FeedbackParams(rule="tegotae", neighbour_gain=neighbour_gain_for(a)))
         return uncoupled(p) if a == 0 else p
     raise invalid("preset", "name", name, ", ".join(f"'{n}'" for n in PRESETS))
+
+
+def neighbour_gain_for(alpha: float, ratio: float = EMERGENT_NEIGHBOUR_RATIO) -> float:
+    """The neighbour gain ``g = ratio x alpha`` (1/N) of a Tegotae cell, rounded to 6 decimals so that
+    a cell's parameters (and its cache key) read the same wherever the gain is computed."""
+    return round(alpha * ratio, 6)
 
 
 def uncoupled(params: ControllerParams) -> ControllerParams:

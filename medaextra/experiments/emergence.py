@@ -15,7 +15,7 @@ import pandas as pd
 
 from medaextra.analysis.gait import CLASS_DISTANCE_MAX, mirror_phases, phase_distance
 from medaextra.body.trajectories import straight_line_trajectories
-from medaextra.control.presets import EMERGENT_ALPHA, EMERGENT_NEIGHBOUR_RATIO, preset
+from medaextra.control.presets import EMERGENT_ALPHA, EMERGENT_NEIGHBOUR_RATIO, neighbour_gain_for, preset
 from medaextra.experiments.results import CLEAN_TARGET, SelforgResult
 from medaextra.experiments.selforg import SelforgParams
 from medaextra.experiments.walk import open_loop_walk, sim_for
@@ -49,8 +49,8 @@ def cell(alpha: float | None = EMERGENT_ALPHA, ratio: float = EMERGENT_NEIGHBOUR
     for the control, whose neighbour gain is 0), at ``mi`` (None: the preset's); further
     :class:`SelforgParams` ``changes`` and ControllerParams ``overrides``."""
     check_in_range("cell", "ratio", ratio, 0.0, 100.0)
-    gain = () if alpha == 0 else (("feedback.neighbour_gain", round((EMERGENT_ALPHA if alpha is None else alpha)
-                                                                    * ratio, 6)),)
+    gain = () if alpha == 0 else (("feedback.neighbour_gain",
+                                   neighbour_gain_for(EMERGENT_ALPHA if alpha is None else alpha, ratio)),)
     return SelforgParams(preset="emergent", alpha=alpha, mi=mi, seconds=seconds, overrides=gain + tuple(overrides),
                          **changes)
 
