@@ -1,6 +1,7 @@
 """Benchmarks, each against a baseline run side by side in the same process: rollout ticks against
 bare physics stepping (:func:`benchmark`), the delta rule's per-sample loop against its
-vectorized form and the closed form (:func:`training_benchmark`).
+vectorized form and the closed form (:func:`training_benchmark`), a seed's set-up and a cell's worker
+pool with and without what this process keeps between seeds (:func:`seed_benchmark`).
 """
 
 from __future__ import annotations
@@ -11,7 +12,8 @@ from dataclasses import replace
 import numpy as np
 
 from medaextra.body.trajectories import JointTrajectory
-from medaextra.control.premotor import training_targets, window_sweep
+from medaextra.control import cpg, networks
+from medaextra.control.premotor import centre_phase, training_targets, window_sweep
 from medaextra.control.rbf import (
     THESIS_WINDOW,
     RBFParams,
@@ -21,10 +23,12 @@ from medaextra.control.rbf import (
     kernels,
     thesis_windows,
 )
+from medaextra.experiments.selforg import SelforgParams, run_seeds
 from medaextra.sim.physics import SimParams
 from medaextra.sim.rollout import Hold, Playback, run
 from medaextra.sim.world import Simulator
 from medaextra.validation import check_int
+from medaextra.workers import shutdown
 
 
 def benchmark(ticks: int = 1000, repeats: int = 3, params: SimParams | None = None) -> dict:
@@ -100,3 +104,66 @@ def training_benchmark(traj: JointTrajectory, params: RBFParams | None = None, r
     return {"loop_s": t_loop, "vectorized_s": t_vec, "closed_form_s": t_cf, "window_sweep_s": sweep.wall_s,
             "ratio_loop_over_vectorized": t_loop / t_vec, "ratio_vectorized_over_closed_form": t_vec / t_cf,
             "max_weight_difference_loop_vs_vectorized": float(np.abs(loop_w - vec.weights).max())}
+
+
+def seed_benchmark(seconds: float = 10.0, seeds: int = 4, repeats: int = 2, preset: str = "selforg") -> dict:
+    """What the per-process preparation caches and the kept worker pool save on a cell of seeds.
+
+    Side by side in this process, interleaved, best of ``repeats`` each (baseline first):
+
+    * ``prepare``: a seed's controller set-up for ``preset`` (the CPG limit cycle and period, the network
+      trained for the hold point) with those caches emptied first, as every seed did before they
+      existed, against with them warm;
+    * ``phase``: a network's phase of one tick's six CPG states, 1000 times (as a controller asks for
+      it), from its prepared centre table against :func:`~medaextra.control.premotor.centre_phase`,
+      which prepares the table on every call;
+    * ``cell``: ``seeds`` random-phase seeds of ``seconds`` s on two workers
+      (:func:`~medaextra.experiments.selforg.run_seeds`, no result cache), starting a new pool for the
+      call against reusing the kept one.
+
+    Returns
+    -------
+    dict with the seconds of both ways (``<name>_baseline_s``, ``<name>_s``), their ratio baseline / new
+    (``<name>_ratio``), and ``same_results``: both ways gave identical phases and seed results.
+    """
+    check_int("seed_benchmark", "seeds", seeds, 1, 100)
+    check_int("seed_benchmark", "repeats", repeats, 1, 100)
+    params = SelforgParams(preset=preset, seconds=seconds)
+    cp = params.controller_params()
+    net = networks.network_for(cp)
+    angle = np.linspace(0.0, 20.0, 1000)[:, None] + np.linspace(0.0, 3.0, 6)
+    states = 0.3 * np.stack([np.cos(angle), np.sin(angle)], axis=-1)  # (1000, 6, 2)
+
+    def prepare(baseline: bool):
+        if baseline:
+            for cached in (cpg._period, cpg._limit_cycle, networks._straight_network):
+                cached.cache_clear()
+        networks.network_for(cp)
+        return cpg.limit_cycle(cp.mi)[1]
+
+    def phase(baseline: bool):
+        if baseline:
+            return np.stack([centre_phase(o, net.centers) for o in states])
+        return np.stack([net.phase(o) for o in states])
+
+    def cell(baseline: bool):
+        if baseline:
+            shutdown()
+        return [s.to_json() for s in run_seeds(params, range(1, seeds + 1), jobs=2).seeds]
+
+    cell(False)  # start the kept pool
+    out: dict = {}
+    same = True
+    for name, fn in (("prepare", prepare), ("phase", phase), ("cell", cell)):
+        best, last = {True: np.inf, False: np.inf}, {}
+        for _ in range(repeats):
+            for baseline in (True, False):
+                t0 = time.perf_counter()
+                last[baseline] = fn(baseline)
+                best[baseline] = min(best[baseline], time.perf_counter() - t0)
+        same &= bool(np.array_equal(last[True], last[False])) if name == "phase" else last[True] == last[False]
+        out.update({f"{name}_baseline_s": best[True], f"{name}_s": best[False],
+                    f"{name}_ratio": best[True] / best[False]})
+    shutdown()
+    out["same_results"] = same
+    return out
