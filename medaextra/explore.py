@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from medaextra.analysis.footfalls import footfalls
-from medaextra.analysis.gait import analyse
+from medaextra.analysis.gait import analyse_footfalls
 from medaextra.control.feedback import RULES
 from medaextra.control.presets import EMERGENT_ALPHA, EMERGENT_MI, neighbour_gain_for, preset
 from medaextra.experiments.walk import sim_for
@@ -94,7 +94,7 @@ def explore(params: ExploreParams) -> Exploration:
                                            **video_settings()))
     trace = clip.result[0]
     steps = footfalls(trace.foot_force, trace.dt, trace.weight_n)
-    gait = analyse(steps, trace.t, onset_s=cp.learning_start_s, min_on=1, min_off=1)
+    gait = analyse_footfalls(steps, trace.t, onset_s=cp.learning_start_s)
     return Exploration(params=params, trace=trace, clip=clip, gait=gait, speed_bl_s=float(trace.speed_bl_s))
 
 

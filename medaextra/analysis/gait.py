@@ -282,6 +282,12 @@ def analyse(contact: np.ndarray, t: np.ndarray, onset_s: float = 0.0, reference:
                         class_distance=dist, direction=direction, steps_per_cycle=steps)
 
 
+def analyse_footfalls(steps: np.ndarray, t: np.ndarray, onset_s: float = 0.0) -> GaitAnalysis:
+    """:func:`analyse` of measured footfalls (:func:`medaextra.analysis.footfalls.footfalls`, shape
+    (m, 6)): they are debounced already, so every tick counts (``min_on = min_off = 1``)."""
+    return analyse(steps, t, onset_s=onset_s, min_on=1, min_off=1)
+
+
 def recovery(analysis: GaitAnalysis, at_s: float, ignore: tuple[int, ...] = (), lock: LockCriterion | None = None,
              tolerance: float = PATTERN_TOLERANCE_CYCLES) -> dict:
     """How a locked pattern comes back after a perturbation at ``at_s`` (a knock, a lost leg).

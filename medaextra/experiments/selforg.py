@@ -27,7 +27,7 @@ from medaextra.analysis.footfalls import (
     footfalls,
     swings_per_cycle,
 )
-from medaextra.analysis.gait import analyse, recovery
+from medaextra.analysis.gait import analyse, analyse_footfalls, recovery
 from medaextra.body.masses import MASS_MODELS
 from medaextra.body.robot import BODY_LENGTH_M
 from medaextra.cache import CacheError, CacheWarning, ResultCache, code_fingerprint, json_ready
@@ -196,11 +196,11 @@ def run_seed(params: SelforgParams, seed: int) -> SeedResult:
     stance = commanded_stance(rec["cpg"], network)
     steps = footfalls(rec.foot_force, rec.dt, rec.weight_n, params.footfalls)
     commanded = analyse(stance, rec.t, onset_s=onset)
-    measured = analyse(steps, rec.t, onset_s=onset, min_on=1, min_off=1)
+    measured = analyse_footfalls(steps, rec.t, onset_s=onset)
     sensitivity = {}
     for name, variant in footfall_variants(params.footfalls).items():
         ff = footfalls(rec.foot_force, rec.dt, rec.weight_n, variant)
-        sensitivity[name] = analyse(ff, rec.t, onset_s=onset, min_on=1, min_off=1).locked
+        sensitivity[name] = analyse_footfalls(ff, rec.t, onset_s=onset).locked
     m = summary(rec)
     after = rec.t >= onset
     clean = footfalls(rec.foot_force, rec.dt, rec.weight_n, replace(params.footfalls, min_swing_s=CLEAN_SWING_S))
