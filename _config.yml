@@ -23,9 +23,13 @@ execute:
   # `make book` re-uses outputs of unchanged notebooks (cache in _build/.jupyter_cache);
   # `make test` builds into a fresh folder, so every notebook runs there.
   execute_notebooks: cache
-  timeout: 1200          # seconds per cell: the longest full-length run fits well inside
-  allow_errors: false
-  raise_on_error: true   # a failing cell fails the build
+  timeout: 3600          # seconds per cell: the longest full-length cells take several minutes alone; this leaves room on a loaded machine
+  allow_errors: false    # a notebook stops at its first failing cell
+  # A failing notebook is a warning (so, under -W, an error) and the build goes on with the next one
+  # (--keep-going): `make book` builds every chapter and then fails, naming each failing chapter, and
+  # show_tb prints the error, which for a chapter's last cell (check_claims) lists every failed claim.
+  raise_on_error: false
+  show_tb: true
   stderr_output: warn    # anything a notebook writes to stderr is a warning (an error under -W)
   run_in_temp: false
 

@@ -7,7 +7,8 @@ Bad input is refused before any work is done: options are parsed by typed, bound
 before a simulation starts (:func:`medaextra.paths.check_output`; an existing file is replaced only
 with ``--force``), and errors found later print one line ``medaextra COMMAND: error: ...`` to stderr.
 All of these exit with status 2, without a traceback. Ctrl-C and SIGTERM stop the command and its
-worker processes (status 130 and 143). JSON output is strict: NaN and infinity are printed as null.
+worker processes (status 130 and 143); a reader that closes the pipe (``| head``) stops the command
+quietly (status 141, as after SIGPIPE). JSON output is strict: NaN and infinity are printed as null.
 """
 
 from __future__ import annotations
@@ -73,7 +74,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "manifest untouched)")
     q.add_argument("--seed", type=_number(0, 2**63 - 1, integer=True), default=None,
                    help="generator seed (default: the shipped one)")
-    q.add_argument("--force", action="store_true", help="replace files in --out that hold other content")
+    q.add_argument("--force", action="store_true",
+                   help="replace files that hold other content (in --out, or the shipped stand-in and its manifest "
+                        "rows; regenerating the shipped set with its own seed needs no --force: the files stay identical)")
     q.set_defaults(func=commands.cmd_traces_synthesize)
 
     p = sub.add_parser("cpg", help="the SO(2) central pattern generator")
@@ -125,8 +128,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write a video (.mp4 or .webm): the robot from its right side beside a live gait diagram")
     p.add_argument("--video-from", type=_number(0.0, MAX_SECONDS), default=0.0, metavar="S",
                    help="start the video at S seconds (default 0: the whole walk)")
-    p.add_argument("--video-fps", type=_number(1.0, 100.0), default=20.0, help="video frames per second (default 20)")
+    p.add_argument("--video-fps", type=_number(1.0, 100.0), default=20.0,
+                   help="video frames per second, a divisor of the 100 Hz control rate: 1, 2, 4, 5, 10, 20 (default), "
+                        "25, 50 or 100")
     p.add_argument("--force", action="store_true", help="replace an existing --csv or --video file")
+    p.add_argument("--no-legacy-columns", action="store_true",
+                   help="leave out the deprecated schema-1 column names (force_, o1_, o2_) of the --csv file")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=commands.cmd_walk)
 
@@ -183,7 +190,7 @@ def build_parser() -> argparse.ArgumentParser:
     q.set_defaults(func=commands.cmd_robot_check)
     q = rb_sub.add_parser("urdf", help="write the generated URDF")
     q.add_argument("--masses", default="thesis", help="mass model: thesis (default) or insect")
-    q.add_argument("--out", default=None, help="file to write (default: stdout)")
+    q.add_argument("--out", default=None, help="file to write (default, or '-': stdout)")
     q.add_argument("--force", action="store_true", help="replace an existing --out file")
     q.set_defaults(func=commands.cmd_robot_urdf)
 
@@ -195,6 +202,18 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so the interpreter's final flush does not report the closed pipe again."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # stdout is not a real file (a test's capture): nothing to flush
+        pass
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (2: bad input, 130: Ctrl-C, 143: SIGTERM)."""
     from medaextra.workers import Terminated, terminate_on_sigterm
@@ -202,7 +221,15 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
+        sys.stdout.flush()
+    except BrokenPipeError:  # ``--help | head``
+        _silence_stdout()
+        return 141
     except SystemExit as exc:  # a bad option (usage and the error are printed) or --help / --version
+        try:
+            sys.stdout.flush()
+        except BrokenPipeError:
+            _silence_stdout()
         return int(exc.code or 0) if not isinstance(exc.code, str) else 2
     if not getattr(args, "func", None):
         parser.print_help()
@@ -210,7 +237,12 @@ def main(argv: list[str] | None = None) -> int:
     prefix = f"medaextra {args.command}"
     try:
         with terminate_on_sigterm():
-            return int(args.func(args))
+            code = int(args.func(args))
+            sys.stdout.flush()  # a closed pipe shows here, not at exit
+            return code
+    except BrokenPipeError:  # the reader stopped (``| head``): stop quietly, as a SIGPIPE would
+        _silence_stdout()
+        return 141
     except Terminated:
         print(f"{prefix}: stopped by SIGTERM", file=sys.stderr)
         return 143

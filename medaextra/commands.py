@@ -12,6 +12,7 @@ import json
 import sys
 from pathlib import Path
 
+from medaextra.paths import check_distinct, check_named, check_output
 from medaextra.validation import parse_leg_at, parse_weights
 
 
@@ -22,13 +23,9 @@ def _dump(data) -> str:
     return json.dumps(json_ready(data), indent=2, allow_nan=False)
 
 
-def _output(path: str | None, force: bool):
-    """Check an output file before the work starts (None passes)."""
-    if path is None:
-        return None
-    from medaextra.paths import check_output
-
-    return check_output(path, overwrite=force)
+def _output(path: str | None, force: bool, flag: str = "--out"):
+    """Check an output file before the work starts (None passes; an empty path is an error naming ``flag``)."""
+    return None if path is None else check_output(check_named(path, flag), overwrite=force)
 
 
 def cmd_morphology(args: argparse.Namespace) -> int:
@@ -78,8 +75,6 @@ def cmd_fingerprint(args: argparse.Namespace) -> int:
 
 
 def cmd_notebooks_refresh(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from medaextra.notebook import refresh_reference_outputs
 
     for name in args.paths:
@@ -117,7 +112,13 @@ def cmd_traces_synthesize(args: argparse.Namespace) -> int:
     from medaextra.data import synthetic
 
     seed = synthetic.DEFAULT_SEED if args.seed is None else args.seed
+    check_named(args.out, "--out")
     if args.out is None:
+        if not args.force:
+            differ = synthetic.shipped_differences(seed)
+            if differ:
+                raise ValueError(f"--seed {seed} would replace the shipped stand-in ({', '.join(differ)}) and its "
+                                 "manifest rows with other content: give --out DIR, or --force to replace them")
         for r in synthetic.regenerate_shipped(seed):
             print(f"{r['sha256']}  {r['file']}")
         print("data/MANIFEST.csv updated")
@@ -157,20 +158,18 @@ def cmd_robot_check(args: argparse.Namespace) -> int:
 
 
 def cmd_robot_urdf(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from medaextra.body.urdf import urdf_text
     from medaextra.paths import atomic_target
 
-    _output(args.out, args.force)
+    to_stdout = args.out in (None, "-")
+    _output(None if to_stdout else args.out, args.force)
     text = urdf_text(masses=args.masses)
-    if args.out is None:
+    if to_stdout:
         sys.stdout.write(text)
         return 0
     with atomic_target(args.out, overwrite=args.force) as tmp:
         tmp.write_text(text)
-    out = Path(args.out)
-    print(f"{out}: MedaExtra URDF ({args.masses} masses)")
+    print(f"{Path(args.out)}: MedaExtra URDF ({args.masses} masses)")
     return 0
 
 
@@ -182,9 +181,8 @@ def cmd_rbf_train(args: argparse.Namespace) -> int:
     if args.write:
         if args.out is not None:
             raise ValueError("--write regenerates data/derived; use --out DIR to write elsewhere, not both")
+    check_named(args.out, "--out")
     if args.out is not None:
-        from pathlib import Path
-
         if not Path(args.out).is_dir():
             raise ValueError(f"--out {args.out}: no such directory")
         for preset in presets:
@@ -208,8 +206,6 @@ def cmd_rbf_train(args: argparse.Namespace) -> int:
         s["source"] = rec.source
         result[preset] = s
         if args.out is not None:
-            from pathlib import Path
-
             net = tr.delta if preset == "thesis" else tr.closed
             path = premotor.save(net, Path(args.out) / networks.DERIVED[preset], overwrite=args.force)
             print(f"wrote {path}", file=sys.stderr)
@@ -246,7 +242,7 @@ def cmd_mi_sweep(args: argparse.Namespace) -> int:
     mis = tuple(args.mi) if args.mi else THESIS_MI_VALUES
     params = SweepParams(preset=args.preset, mi_values=mis, seconds=args.seconds,
                          settle_s=min(2.0, args.seconds / 2))
-    _output(args.csv, args.force)
+    _output(args.csv, args.force, "--csv")
     sweep = mi_sweep(params, seed=args.seed)
     if args.csv:
         sweep.to_csv(args.csv, overwrite=args.force)
@@ -286,6 +282,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
 
     from medaextra.control.presets import preset
     from medaextra.experiments.walk import sim_for, summary, walk
+    from medaextra.sim.trace import OUTPUT_SCHEMA_VERSION
 
     alpha = _preset_alpha(args.preset, args.alpha)
     params = preset(args.preset, alpha=alpha)
@@ -293,29 +290,34 @@ def cmd_walk(args: argparse.Namespace) -> int:
         params = replace(params, alpha=None)  # adaptive, with the preset's rule
     args.alpha = "adaptive" if alpha is None else f"{alpha:g}"
     sim = sim_for(args.preset, masses=args.masses)
-    _output(args.csv, args.force)
+    check_distinct({"--csv": args.csv, "--video": check_named(args.video, "--video")})
+    _output(args.csv, args.force, "--csv")
     label = f"walk {args.preset} alpha={args.alpha}"
-    if args.video:
+    if args.video is not None:
         from medaextra.plots.video import CODECS, record as record_video
+        from medaextra.sim.render import frame_rates
 
+        rates = frame_rates(sim.control_dt_s)
         for bad, flag, value, need in ((Path(args.video).suffix.lower() not in CODECS, "--video", args.video,
                                         f"end in {' or '.join(CODECS)}"), (args.video_from >= args.seconds, "--video-from",
-                                        args.video_from, f"be before the end ({args.seconds:g} s)")):
+                                        args.video_from, f"be before the end ({args.seconds:g} s)"),
+                                       (args.video_fps not in rates, "--video-fps", args.video_fps, f"divide the "
+                                        f"{1 / sim.control_dt_s:g} Hz control rate: one of {', '.join(map('{:g}'.format, rates))}")):
             if bad:
                 raise ValueError(f"{flag} = {value!r} is invalid: must {need}")
-        _output(args.video, args.force)
+        _output(args.video, args.force, "--video")
         record, _ = record_video(params, args.video, seconds=args.seconds, seed=args.seed, sim=sim, label=label,
                                  windows=((args.video_from, args.seconds),), fps=args.video_fps, overwrite=args.force,
                                  title=f"{args.preset}, seed {args.seed}", progress=not args.quiet)
         print(f"wrote {args.video}", file=sys.stderr)
     else:
         record = walk(params, seconds=args.seconds, seed=args.seed, sim=sim, progress=not args.quiet, label=label)
-    if args.csv:
-        record.to_csv(args.csv, overwrite=args.force)
+    if args.csv is not None:
+        record.to_csv(args.csv, overwrite=args.force, legacy_columns=not args.no_legacy_columns)
         print(f"wrote {args.csv} ({len(record.t)} ticks)", file=sys.stderr)
     m = summary(record)
     keys = ("distance_m", "forward_speed_m_s", "speed_bl_s", "heading_change_deg", "fell", "alpha_final")
-    out = {k: m[k] for k in keys}
+    out = {"schema_version": OUTPUT_SCHEMA_VERSION, **{k: m[k] for k in keys}}
     out.update({k: m[k] for k in m if k not in keys})
     if record.failure:
         out["failure"] = record.failure
@@ -349,6 +351,10 @@ def cmd_selforg(args: argparse.Namespace) -> int:
             raise ValueError(f"--weights = {args.weights!r} is invalid: it needs --rule tegotae")
         overrides += tuple(zip(("feedback.anterior_weight", "feedback.posterior_weight",
                                 "feedback.contralateral_weight"), parse_weights(args.weights)))
+    if args.rule == "local" and args.neighbour:
+        raise ValueError(f"--neighbour = {args.neighbour:g} is invalid with --rule local (it has no neighbour term)")
+    if args.rule in ("neighbour", "tegotae") and not args.neighbour and not preset(args.preset).feedback.neighbour_gain:
+        raise ValueError(f"--rule {args.rule} needs --neighbour G > 0 (preset {args.preset} has no neighbour gain)")
     if args.swing is not None:
         overrides += (("swing_s", args.swing),)
     sim = SOFT_FEET if args.soft_feet else ()
@@ -366,7 +372,10 @@ def cmd_selforg(args: argparse.Namespace) -> int:
         ResultCache(cache)  # a cache path that is a file is an error now, not after the runs
     result = selforg.run_seeds(params, range(1, args.seeds + 1), jobs=jobs, scheduler=args.dask,
                                cache_dir=cache)
-    out = {"preset": params.preset, "rule": params.controller_params().feedback.rule, **result.to_json()}
+    from medaextra.sim.trace import OUTPUT_SCHEMA_VERSION
+
+    out = {"schema_version": OUTPUT_SCHEMA_VERSION, "preset": params.preset,
+           "rule": params.controller_params().feedback.rule, **result.to_json()}
     if args.json:
         print(_dump(out))
     else:

@@ -25,21 +25,49 @@ REPORTED_PACKAGES: tuple[str, ...] = (
 )
 
 
-def claim(holds, text: str, full_only: bool = False) -> None:
+_FAILED_CLAIMS: list[str] = []
+"""The claims of this kernel's chapter that failed so far (:func:`claim` records, :func:`check_claims`
+reports and clears)."""
+
+
+def claim(holds, text: str, full_only: bool = False) -> bool:
     """Check a claim the chapter's prose makes about its own results; a failing claim fails the build.
 
+    A failing claim does not stop the chapter: it is written to standard error (a warning, and so an
+    error, in the book build) and recorded, and the chapter's last cell, :func:`check_claims`, raises
+    naming every claim that failed. So one run shows all of a chapter's failing claims, not only the
+    first.
+
     ``full_only`` marks a claim that only the full-length runs can support: it is checked in the full
-    build (``make book``) and skipped in fast mode, where the runs are too short.
+    build (``make book``, which CI runs on every landing) and skipped in fast mode, where the runs are
+    too short.
+
+    Returns
+    -------
+    bool
+        Whether the claim held (True for a ``full_only`` claim in fast mode).
+    """
+    if full_only and fast_mode():
+        return True
+    if bool(holds):
+        return True
+    message = f"the chapter claims that {text}, but its own numbers do not show it"
+    _FAILED_CLAIMS.append(message)
+    print(f"claim failed: {message}", file=sys.stderr, flush=True)
+    return False
+
+
+def check_claims() -> None:
+    """Raise if any :func:`claim` of this chapter failed, naming all of them (the chapter's last cell).
 
     Raises
     ------
     AssertionError
-        Naming the claim.
+        Listing every failed claim, one a line.
     """
-    if full_only and fast_mode():
-        return
-    if not bool(holds):
-        raise AssertionError(f"the chapter claims that {text}, but its own numbers do not show it")
+    failed, _FAILED_CLAIMS[:] = list(_FAILED_CLAIMS), []
+    if failed:
+        raise AssertionError(f"{len(failed)} claim(s) of this chapter failed:\n- " + "\n- ".join(failed))
 
 
 def glue(name: str, value, fmt: str | None = None):
@@ -119,12 +147,24 @@ def refresh_reference_outputs(path: Path, timeout: int = 1200) -> int:
 
     The notebook file is replaced atomically only after a successful run, so a failing cell leaves
     it untouched. Returns the number of reference cells written.
+
+    Raises
+    ------
+    ValueError
+        The file is not a valid notebook (not JSON, or JSON that is no notebook); the message names it.
     """
     import nbformat
     from nbclient import NotebookClient
 
     path = Path(path)
-    nb = nbformat.read(path, as_version=4)
+    try:
+        nb = nbformat.read(path, as_version=4)
+        nbformat.validate(nb)
+    except (ValueError, KeyError, TypeError, AttributeError, nbformat.ValidationError) as exc:
+        # nbformat reports a file that is JSON but no notebook (``{}``) as a schema error, not as bad JSON
+        reason = getattr(exc, "message", None) or str(exc)
+        raise ValueError(f"{path}: not a Jupyter notebook ({reason.splitlines()[0] if reason else type(exc).__name__})"
+                         ) from None
     env_before = os.environ.get(FAST_ENV)
     os.environ[FAST_ENV] = "1"
     try:

@@ -61,6 +61,26 @@ def check_output(path: Path | str, overwrite: bool = True, probe: bool = True) -
     return path
 
 
+def check_named(path: str | None, option: str) -> str | None:
+    """``path`` unless it is empty (or blank): an output named by ``option`` must name a file (None passes)."""
+    if path is not None and not str(path).strip():
+        raise OutputError(f"{option} = {path!r} is invalid: an empty path (name a file)")
+    return path
+
+
+def check_distinct(paths: dict[str, str | None]) -> None:
+    """Refuse two outputs (option -> path; None passes) that name one file, compared after resolving
+    links and ``..``: one would replace the other."""
+    seen: dict[Path, str] = {}
+    for option, path in paths.items():
+        if path is None:
+            continue
+        key = Path(path).expanduser().resolve()
+        if key in seen:
+            raise OutputError(f"{seen[key]} and {option} name the same file ({path!r}): one would replace the other")
+        seen[key] = option
+
+
 @contextmanager
 def atomic_target(path: Path | str, overwrite: bool = True) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success it is renamed onto ``path`` (mode 0644).

@@ -4,12 +4,17 @@ result cache.
 ``MEDAEXTRA_FAST``      shorter runs (the test suite's notebooks); see :func:`fast_mode`
 ``MEDAEXTRA_KIEL_DIR``  a folder of real Kiel tracker files (default: the synthetic stand-in)
 ``MEDAEXTRA_CACHE_DIR`` where experiments keep per-seed results (:func:`default_cache_dir`)
+``MEDAEXTRA_PERTURB``   a relative perturbation that stands in for another CPU (:func:`perturbation`)
 """
 
 from __future__ import annotations
 
+import math
 import os
+import zlib
 from pathlib import Path
+
+import numpy as np
 
 from medaextra.paths import repository_root
 
@@ -57,3 +62,68 @@ def default_cache_dir() -> Path:
     if env:
         return Path(env).expanduser()
     return repository_root() / ".cache" / ("test" if fast_mode() else "book")
+
+
+PERTURB_ENV = "MEDAEXTRA_PERTURB"
+"""Environment variable: the relative size of the perturbation of :func:`perturbed` (unset or 0: none)."""
+
+
+PERTURB_MAX: float = 1e-3
+"""The largest perturbation accepted: this is a stand-in for rounding, not a parameter change."""
+
+
+PERTURB_SEED: int = 20261217
+"""Seed of the perturbations' directions (one generator per stream, :func:`perturbed`)."""
+
+
+def perturbation(environ: dict[str, str] | None = None) -> float:
+    """The relative perturbation ``MEDAEXTRA_PERTURB`` asks for: 0 (unset or empty) up to :data:`PERTURB_MAX`.
+
+    On another CPU the BLAS kernels and numpy's vectorised ``exp``/``tanh`` round differently, and a
+    chaotic walk grows those 1e-16 .. 1e-11 differences into percent-level ones within seconds. The
+    perturbation makes such a difference on purpose, on any machine: it moves the trained network
+    weights and the controller's initial state by this relative amount (:func:`perturbed`). A build
+    under it must keep every claim (claims are about statistics over seeds); it is part of every cache
+    key (:func:`medaextra.cache.code_fingerprint`).
+
+    Raises
+    ------
+    ValueError
+        For a value that is not a number in [0, PERTURB_MAX], naming the variable and the value.
+    """
+    env = os.environ if environ is None else environ
+    raw = env.get(PERTURB_ENV, "")
+    if not raw.strip():
+        return 0.0
+    try:
+        value = float(raw)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and 0.0 <= value <= PERTURB_MAX):
+        raise ValueError(f"{PERTURB_ENV}={raw!r} is invalid: use a relative size between 0 and {PERTURB_MAX:g} "
+                         "(e.g. 1e-9, the size of the differences between CPUs)")
+    return value
+
+
+def perturbed(values: np.ndarray, stream: str, scale: float | np.ndarray | None = None) -> np.ndarray:
+    """``values`` moved by the relative perturbation :func:`perturbation` (a new array; ``values`` itself
+    when there is none).
+
+    Each element moves by ``rel * scale * z`` with ``z`` standard normal from a generator seeded by
+    :data:`PERTURB_SEED` and ``stream`` (a name, e.g. ``"network weights"``), so the same stream gets
+    the same direction in every process. ``scale`` defaults to each element's own magnitude (a
+    relative change); pass 1 for states that can be exactly 0 (CPG outputs, O(1)).
+
+    Parameters
+    ----------
+    values : array, any shape
+    stream : str
+    scale : float or array broadcastable to ``values``, optional
+    """
+    rel = perturbation()
+    if rel == 0.0:
+        return values
+    a = np.asarray(values, float)
+    rng = np.random.default_rng([PERTURB_SEED, zlib.crc32(stream.encode())])
+    z = rng.standard_normal(a.shape)
+    return a + rel * (np.abs(a) if scale is None else np.asarray(scale, float)) * z

@@ -13,10 +13,19 @@
   with the process.
 
 Results come back in the order of the items, whatever the number of workers.
+
+A script that calls :func:`run_parallel` (or anything built on it, such as
+:func:`medaextra.experiments.selforg.run_seeds` with ``jobs > 1``) at module level, without an
+``if __name__ == "__main__":`` guard, would start workers that import the script, start workers, ...
+for ever (``spawn`` runs the main module again in every worker). That is refused with a
+:class:`RuntimeError` saying so: before any worker starts when the script's source shows the unguarded
+call (:func:`unguarded_main_call`), inside a worker that is still importing the main module, and in
+the parent as soon as a worker exits unexpectedly (the pool would otherwise wait for ever).
 """
 
 from __future__ import annotations
 
+import ast
 import atexit
 import ctypes
 import multiprocessing
@@ -57,21 +66,102 @@ def _worker_init(parent_pid: int) -> None:
         os._exit(1)
 
 
+GUARD_HINT: str = ('put the code that starts the computation under `if __name__ == "__main__":` '
+                   "(worker processes are started with 'spawn', which imports the main module again in each "
+                   "worker; see the multiprocessing guide, 'Safe importing of main module')")
+
+
+def unguarded_main_call() -> str | None:
+    """Where the main script calls this code at module level outside ``if __name__ == "__main__":``
+    (``"script.py:12"``), or None (guarded, not called from the main script's top level, or no source
+    to tell). Only main modules that ``spawn`` runs again in each worker are looked at."""
+    main = sys.modules.get("__main__")
+    spec = getattr(main, "__spec__", None)
+    name = getattr(spec, "name", None)
+    path = getattr(main, "__file__", None)
+    if main is None or not path or (name is not None and (name == "__main__" or name.endswith(".__main__"))):
+        return None  # an interactive session, -c, or a package's __main__: spawn does not run it again
+    if os.path.splitext(os.path.basename(path))[0] == "ipython":
+        return None
+    frame, line = sys._getframe(1), None
+    while frame is not None:
+        if frame.f_globals is vars(main) and frame.f_code.co_name == "<module>":
+            line = frame.f_lineno
+        frame = frame.f_back
+    if line is None:
+        return None  # not called while the main module runs its top level
+    try:
+        with open(path, encoding="utf-8") as fh:
+            tree = ast.parse(fh.read(), filename=path)
+    except (OSError, SyntaxError, ValueError, UnicodeDecodeError):
+        return None
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and _is_main_test(node.test):
+            if node.body[0].lineno <= line <= (node.body[-1].end_lineno or node.body[-1].lineno):
+                return None
+    return f"{path}:{line}"
+
+
+def _is_main_test(test: ast.AST) -> bool:
+    if not (isinstance(test, ast.Compare) and len(test.ops) == 1 and isinstance(test.ops[0], ast.Eq)):
+        return False
+    sides = [test.left, test.comparators[0]]
+    names = [s.id for s in sides if isinstance(s, ast.Name)]
+    values = [s.value for s in sides if isinstance(s, ast.Constant)]
+    return names == ["__name__"] and values == ["__main__"]
+
+
+def _check_not_bootstrapping() -> None:
+    """Refuse to start workers from a worker that is still importing the main module, or from a main
+    script's unguarded top level (both would start workers for ever)."""
+    if getattr(multiprocessing.current_process(), "_inheriting", False):
+        raise RuntimeError("medaextra.workers.run_parallel was called while a worker process was importing the "
+                           f"main module: {GUARD_HINT}")
+    where = unguarded_main_call()
+    if where is not None:
+        raise RuntimeError(f"medaextra.workers.run_parallel was called at module level of the main script "
+                           f"({where}) without a guard: {GUARD_HINT}")
+
+
 def run_parallel(fn: Callable, items: Iterable, jobs: int) -> list:
     """``[fn(item) for item in items]`` on up to ``jobs`` worker processes (in item order).
 
     ``fn`` must be importable (a module-level function). With ``jobs <= 1`` it runs in this process.
+
+    Raises
+    ------
+    RuntimeError
+        Called at module level of a script without ``if __name__ == "__main__":`` (see the module
+        docstring), or a worker process exited unexpectedly (killed, out of memory, or failed to start).
     """
     items = list(items)
     jobs, _ = capped_jobs(max(1, int(jobs)))
     if jobs == 1 or len(items) <= 1:
         return [fn(item) for item in items]
+    _check_not_bootstrapping()
     pool = _pool(jobs)
     try:
-        return list(pool.imap(fn, items, chunksize=1))
+        return _collect(pool, pool.imap(fn, items, chunksize=1), len(items))
     except BaseException:
-        shutdown()  # Ctrl-C, SIGTERM or a failing task: stop every worker now
+        shutdown()  # Ctrl-C, SIGTERM, a failing task or a dead worker: stop every worker now
         raise
+
+
+def _collect(pool, results, n: int) -> list:
+    """The ``n`` results of ``results`` (an imap iterator), stopping if one of the pool's workers dies:
+    its task would never come back, and a worker that dies while starting is replaced for ever."""
+    started = {p.pid for p in getattr(pool, "_pool", ())}
+    out = []
+    while len(out) < n:
+        try:
+            out.append(results.next(timeout=0.25))
+        except multiprocessing.TimeoutError:
+            now = {p.pid for p in getattr(pool, "_pool", ())}
+            if now - started:
+                raise RuntimeError("a worker process exited unexpectedly (killed, out of memory, or it failed to "
+                                   "start: if a script calls this at module level, "
+                                   f"{GUARD_HINT})") from None
+    return out
 
 
 _POOL: dict = {}  # "pool", "jobs", "pid": the kept pool, its size and the process that started it

@@ -112,17 +112,28 @@ def test_json_ready_has_no_nan_or_numpy():
     json.dumps(out, allow_nan=False)
 
 
+def record(seed_, **changes):
+    """A complete flat seed record, as run_seed writes one."""
+    view = {"locked": True, "gait_class": "tripod", "template": "tripod", "class_distance": 0.05,
+            "convergence_cycles": 3, "convergence_s": 5.0, "mean_phases": [0.5, 0.0, 0.5, 0.0, 0.5, 0.0],
+            "max_window_std_rad": 0.1, "period_cv": 0.02, "duty": [0.6] * 6, "direction": "back-to-front",
+            "steps_per_cycle": [1.0] * 6, "cycles": 20, "phases": [[0.5, 0.0, 0.5, 0.0, 0.5, 0.0]] * 3}
+    out = {"seed": seed_, **view, **{f"contact_{k}": v for k, v in view.items()}, "contact_locked": False,
+           "speed_bl_s": 0.4, "fell": False, "heading_change_deg": 2.0, "alpha_final": [0.03] * 6,
+           "cost_of_transport": 2.0, "distance_m": 1.2, "cycle_starts": [3.5, 4.1, 4.7], "error_rate": 0.1,
+           "error_per_cycle_ticks": 6.0, "error_lag_ticks": -1, "error_rate_shifted": 0.09, "clean_share": [1.0] * 6,
+           "contact_duty_factor": [0.6] * 6, "commanded_duty_factor": [0.6] * 6,
+           "contact_locked_variants": {"v": False}, "undefined": []}
+    return {**out, **changes}
+
+
 @pytest.fixture
 def fake_runs(monkeypatch):
     calls = []
 
     def fake(params, seed):
         calls.append(seed)
-        return SeedResult.from_json({
-            "seed": seed, "locked": True, "gait_class": "tripod", "convergence_cycles": 3,
-            "mean_phases": [0.5, 0.0, 0.5, 0.0, 0.5, 0.0], "contact_locked": False,
-            "contact_gait_class": "unclassified", "contact_convergence_cycles": None,
-            "contact_mean_phases": [0.1] * 6, "speed_bl_s": 0.4, "fell": False})
+        return SeedResult.from_json(record(seed))
 
     monkeypatch.setattr(S, "run_seed", fake)
     return calls
@@ -186,3 +197,119 @@ def test_default_cache_dirs_separate_tests_from_the_book(monkeypatch, tmp_path):
     assert fast != full and fast.name == "test" and full.name == "book"
     monkeypatch.setenv(settings.CACHE_ENV, str(tmp_path))
     assert settings.default_cache_dir() == tmp_path
+
+
+# ---- the cache folder and its entries are input (hostile-input probe) ----
+
+def _entry(tmp_path):
+    c = C.ResultCache(tmp_path / "cache", fingerprint="f" * 64)
+    slot = c.path("ns", {"seed": 1})
+    slot.parent.mkdir(parents=True)
+    return c, slot
+
+
+def test_a_fifo_a_device_link_or_a_directory_at_an_entry_is_ignored_and_replaced(tmp_path):
+    import os
+
+    c, slot = _entry(tmp_path)
+    for make in (os.mkfifo, lambda p: os.symlink("/dev/zero", p), lambda p: os.symlink(tmp_path / "elsewhere", p)):
+        make(slot)
+        with pytest.warns(C.CacheWarning, match="not a regular file"):
+            assert c.get("ns", {"seed": 1}) is None  # a FIFO would block, /dev/zero never end
+        assert c.put("ns", {"seed": 1}, {"v": 1}) == slot  # the link or FIFO is replaced, its target untouched
+        assert c.get("ns", {"seed": 1}) == {"v": 1}
+        slot.unlink()
+    assert not (tmp_path / "elsewhere").exists()
+    slot.mkdir()
+    with pytest.warns(C.CacheWarning, match="a directory"):
+        assert c.get("ns", {"seed": 1}) is None
+    with pytest.warns(C.CacheWarning, match="not written"):
+        assert c.put("ns", {"seed": 1}, {"v": 1}) is None  # left alone, no crash
+
+
+def test_a_deeply_nested_or_huge_entry_is_not_json_or_too_large(tmp_path, monkeypatch):
+    c, slot = _entry(tmp_path)
+    slot.write_text("[" * 200_000)
+    with pytest.warns(C.CacheWarning, match="not JSON"):
+        assert c.get("ns", {"seed": 1}) is None
+    monkeypatch.setattr(C, "MAX_ENTRY_BYTES", 1000)
+    with open(slot, "wb") as fh:  # sparse: big on paper, cheap on disk
+        fh.truncate(10_000)
+    with pytest.warns(C.CacheWarning, match="more than an entry can weigh"):
+        assert c.get("ns", {"seed": 1}) is None
+
+
+def test_real_entries_weigh_far_less_than_the_bound():
+    assert len(json.dumps(record(1, cycle_starts=[1.0] * 6000, phases=[[0.5] * 6] * 6000), indent=1)) < C.MAX_ENTRY_BYTES / 4
+
+
+@pytest.mark.parametrize("changes", [{"speed_bl_s": 99.0}, {"seed": 7}, {"locked": "yes"}, {"duty": [0.5] * 5},
+                                     {"alpha_final": None}, {"cycles": -3}, {"phases": [[0.1] * 6, "x"]}])
+def test_an_entry_edited_with_its_checksum_recomputed_is_refused_by_the_schema(fake_runs, tmp_path, changes):
+    p = S.SelforgParams(seconds=6.0)
+    S.run_seeds(p, [1], cache_dir=tmp_path)
+    cache = C.ResultCache(tmp_path)
+    inputs = {"params": S.canonical_params(p), "seed": 1}
+    cache.put(S.CACHE_NAMESPACE, inputs, {**record(1), **changes})  # a deliberate edit, checksum and all
+    with pytest.warns(C.CacheWarning, match="does not fit the schema"):
+        res = S.run_seeds(p, [1], cache_dir=tmp_path)
+    assert fake_runs == [1, 1] and res.seeds[0].seed == 1 and res.seeds[0].speed_bl_s == 0.4
+
+
+def test_an_all_null_entry_is_refused(fake_runs, tmp_path):
+    p = S.SelforgParams(seconds=6.0)
+    cache = C.ResultCache(tmp_path)
+    cache.put(S.CACHE_NAMESPACE, {"params": S.canonical_params(p), "seed": 1}, {k: None for k in record(1)})
+    with pytest.warns(C.CacheWarning, match="does not fit the schema"):
+        S.run_seeds(p, [1], cache_dir=tmp_path)
+    assert fake_runs == [1]
+
+
+def test_a_cache_that_cannot_be_written_is_an_error_before_any_seed_runs(fake_runs, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")  # root ignores chmod: a path below a regular file cannot be created by anyone
+    with pytest.raises(C.CacheError, match=re.escape(str(blocker / "cache"))):
+        S.run_seeds(S.SelforgParams(seconds=6.0), [1, 2], cache_dir=blocker / "cache")
+    assert fake_runs == []
+
+
+def test_a_full_disk_keeps_the_results_and_warns(fake_runs, tmp_path, monkeypatch):
+    import errno
+
+    def full(self, *a, **k):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    C.ResultCache(tmp_path).check_writable()
+    monkeypatch.setattr(Path, "write_text", full)
+    with pytest.warns(C.CacheWarning, match="disk is full"):
+        res = S.run_seeds(S.SelforgParams(seconds=6.0), [1, 2], cache_dir=tmp_path)
+    assert [s.seed for s in res.seeds] == [1, 2] and fake_runs == [1, 2]
+    assert not list(tmp_path.rglob("*.json")) and not list(tmp_path.rglob("*.tmp"))
+
+
+def test_the_fingerprint_hashes_only_the_tracker_files_and_each_file_once(tmp_path, monkeypatch):
+    from medaextra.data.kiel import KIEL_MAPPING
+    from medaextra.paths import SYNTHETIC_DIR
+
+    kiel = tmp_path / "kiel"
+    shutil.copytree(SYNTHETIC_DIR, kiel)
+    monkeypatch.setenv("MEDAEXTRA_KIEL_DIR", str(kiel))
+    before = C.code_fingerprint()
+    (kiel / "video.mp4").write_bytes(b"\0" * 1000)  # beside the trackers: not an input
+    assert C.code_fingerprint() == before
+    assert not [p for p in C.fingerprint_inputs() if p.name == "video.mp4"]
+    assert {p.name for p in C.fingerprint_inputs() if p.parent == kiel} == set(KIEL_MAPPING) == set(C.KIEL_TRACKER_FILES)
+    reads = []
+    real_open = open
+    monkeypatch.setattr("builtins.open", lambda f, *a, **k: reads.append(str(f)) or real_open(f, *a, **k))
+    assert C.code_fingerprint() == before and not [r for r in reads if r.startswith(str(kiel))]  # memoised
+    tracker = kiel / "Tracker1.txt"
+    tracker.write_text(tracker.read_text().replace("\n", "\r\n", 1))
+    assert C.code_fingerprint() != before  # a changed tracker is a changed input
+
+
+def test_no_fingerprint_is_computed_without_a_cache(fake_runs, monkeypatch):
+    calls = []
+    monkeypatch.setattr(S, "code_fingerprint", lambda: calls.append(1) or "0" * 64)
+    S.run_seeds(S.SelforgParams(seconds=6.0), [1, 2])
+    assert calls == []

@@ -257,3 +257,103 @@ def test_a_robot_under_negative_gravity_is_refused_and_a_flying_robot_flagged():
         sim.set_base_pose((0.0, 0.0, 3.0))
         obs = sim.step(np.asarray(sim.pose))
         assert obs.failure and "left the ground" in obs.failure
+
+
+# ---- outputs: the shipped data, one file for two outputs, empty paths, stdout ------------------
+
+def _shipped_bytes():
+    return {p.name: p.read_bytes() for p in sorted(synthetic.SYNTHETIC_DIR.iterdir())}
+
+
+def test_synthesize_with_another_seed_does_not_replace_the_shipped_set():
+    from medaextra.paths import DATA_DIR
+
+    before, manifest = _shipped_bytes(), (DATA_DIR / "MANIFEST.csv").read_bytes()
+    refused(run("traces", "synthesize", "--seed", "5"), "--seed 5", "--force", "--out")
+    assert _shipped_bytes() == before and (DATA_DIR / "MANIFEST.csv").read_bytes() == manifest
+
+
+def test_synthesize_with_the_shipped_seed_needs_no_force(monkeypatch, capsys):
+    calls = []
+    monkeypatch.setattr(synthetic, "regenerate_shipped", lambda seed: calls.append(seed) or [])  # write nothing
+    assert cli.main(["traces", "synthesize"]) == 0 and calls == [synthetic.DEFAULT_SEED]
+    assert cli.main(["traces", "synthesize", "--seed", "5"]) == 2 and calls == [synthetic.DEFAULT_SEED]
+    assert "--force" in capsys.readouterr().err
+    assert cli.main(["traces", "synthesize", "--seed", "5", "--force"]) == 0 and calls[-1] == 5
+
+
+def test_video_and_csv_naming_one_file_are_refused_before_the_walk(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "sub").mkdir()
+    for video, csv in (("x.mp4", "x.mp4"), ("x.mp4", "sub/../x.mp4"), (str(tmp_path / "x.mp4"), "./x.mp4")):
+        refused(run("walk", "--seconds", LONG, "--video", video, "--csv", csv, "--force"), "--csv and --video",
+                "same file")
+    assert not (tmp_path / "x.mp4").exists()
+
+
+@pytest.mark.parametrize("args, named", [
+    (("walk", "--seconds", LONG, "--video", ""), "--video = ''"),
+    (("walk", "--seconds", LONG, "--csv", ""), "--csv = ''"),
+    (("walk", "--seconds", LONG, "--video", " "), "--video = ' '"),
+    (("mi-sweep", "--seconds", LONG, "--csv", ""), "--csv = ''"),
+    (("rbf", "train", "--out", ""), "--out = ''"),
+    (("robot", "urdf", "--out", ""), "--out = ''"),
+    (("traces", "synthesize", "--out", ""), "--out = ''"),
+])
+def test_empty_output_paths_are_errors(args, named, tmp_path):
+    before = set(Path.cwd().iterdir())
+    refused(run(*args), named, "empty path")
+    assert set(Path.cwd().iterdir()) == before
+
+
+def test_robot_urdf_to_dash_writes_stdout(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "medaextra", "robot", "urdf", "--out", "-"], capture_output=True,
+                       text=True, timeout=90, cwd=tmp_path)
+    assert r.returncode == 0 and r.stdout.startswith("<?xml") and not (tmp_path / "-").exists()
+
+
+@pytest.mark.parametrize("fps", ["30", "60", "3", "12.5"])
+def test_a_video_rate_that_does_not_divide_the_control_rate_is_refused(fps, tmp_path):
+    refused(run("walk", "--seconds", LONG, "--video", str(tmp_path / "w.mp4"), "--video-fps", fps),
+            "--video-fps", "100 Hz", "20, 25, 50")
+    assert not (tmp_path / "w.mp4").exists()
+
+
+# ---- options that would be silently ignored ----------------------------------------------------
+
+@pytest.mark.parametrize("args, named", [
+    (("--rule", "tegotae", "--weights", "0.7,0.1,0.2"), "--rule tegotae needs --neighbour"),
+    (("--rule", "tegotae"), "--rule tegotae needs --neighbour"),
+    (("--rule", "neighbour"), "--rule neighbour needs --neighbour"),
+    (("--rule", "local", "--neighbour", "5"), "--neighbour = 5 is invalid with --rule local"),
+])
+def test_selforg_rule_and_gain_that_would_be_ignored(args, named):
+    refused(run("selforg", "--seconds", LONG, "--no-cache", *args), named)
+
+
+# ---- notebooks, the CPG boundary, closed pipes ---------------------------------------------------
+
+@pytest.mark.parametrize("text", ["{}", "[1]", "not json"])
+def test_notebooks_refresh_names_a_file_that_is_no_notebook(tmp_path, text):
+    nb = tmp_path / "bad.ipynb"
+    nb.write_text(text)
+    refused(run("notebooks", "refresh", str(nb)), f"{nb}: not a Jupyter notebook")
+    assert nb.read_text() == text
+
+
+def test_cpg_period_at_the_stated_threshold_is_refused_as_the_message_says():
+    refused(run("cpg", "period", "--mi", "0.00818"), "does not oscillate", "MI > 0.00818")
+    refused(run("cpg", "period", "--mi", "0.008179"), "MI > 0.00818")
+
+
+@pytest.mark.parametrize("args", [("env", "--json"), ("robot", "urdf"), ("--help",)])
+def test_a_closed_stdout_pipe_ends_quietly(args):
+    read, write = os.pipe()
+    os.close(read)  # the reader is gone before anything is written (``| head -c 0``)
+    try:
+        r = subprocess.run([sys.executable, "-m", "medaextra", *args], stdout=write, stderr=subprocess.PIPE,
+                           text=True, timeout=90)
+    finally:
+        os.close(write)
+    assert r.returncode in (0, 141), r.stderr
+    assert "Traceback" not in r.stderr and "Broken pipe" not in r.stderr and "BrokenPipe" not in r.stderr, r.stderr

@@ -84,3 +84,9 @@ def test_table_4_3_maps_every_entry():
     assert list(t.index) == [name for name, _, _ in reference.THESIS_TABLE_4_3]
     assert t.loc["α", "value here"] == "0.01" and t.loc["MI", "field"] == "CPGParams.mi"
     assert t.loc["O_N2", "value here"] == f"{cpg.INITIAL_STATE[1]:g}"
+
+
+def test_period_refuses_the_stated_threshold_as_its_message_says():
+    with pytest.raises(ValueError, match=r"needs MI > 0\.00818"):
+        cpg.period(cpg.MIN_OSCILLATING_MI)
+    assert cpg.period(0.0083) > 500

@@ -111,3 +111,14 @@ def test_real_folder_from_environment(kiel, monkeypatch):
         K.default_kiel_dir()
     monkeypatch.delenv(settings.KIEL_DIR_ENV)
     assert "synthetic" in K.default_kiel_dir()[1]
+
+
+def test_one_file_used_for_two_legs_or_views_is_refused(kiel):
+    (kiel / "copy").mkdir()
+    mapping = {"Tracker1.txt": ("RH", "lateral"), "./Tracker1.txt": ("RH", "dorsal")}  # two names, one file
+    with pytest.raises(TraceError, match="'Tracker1.txt' and './Tracker1.txt' are the same file"):
+        K.load_trackers(kiel, mapping=mapping)
+    shutil.copy(kiel / "Tracker3.txt", kiel / "Tracker2.txt")  # RM lateral is a copy of RF lateral
+    with pytest.raises(TraceError, match="Tracker2.txt.*Tracker3.txt|Tracker3.txt.*Tracker2.txt") as err:
+        K.load_trackers(kiel)
+    assert "identical" in str(err.value)

@@ -43,17 +43,22 @@ def test_strip_outputs_keeps_only_reference_cells():
     assert nb["cells"][1]["execution_count"] == 4
 
 
-def test_claim_fails_the_build_naming_the_claim(monkeypatch):
-    from medaextra.notebook import claim
+def test_claims_are_all_reported_at_the_chapter_end(monkeypatch, capsys):
+    from medaextra.notebook import check_claims, claim
 
-    claim(True, "it holds")
-    with pytest.raises(AssertionError, match="the chapter claims that the sky is green"):
-        claim(False, "the sky is green")
-    monkeypatch.setenv("MEDAEXTRA_FAST", "1")
-    claim(False, "only the full build can show this", full_only=True)  # skipped in fast mode
     monkeypatch.setenv("MEDAEXTRA_FAST", "0")
-    with pytest.raises(AssertionError):
-        claim(False, "only the full build can show this", full_only=True)
+    assert claim(True, "it holds")
+    check_claims()  # nothing failed: no error
+    assert not claim(False, "the sky is green")   # recorded, the chapter goes on
+    assert not claim(False, "water runs uphill", full_only=True)
+    assert "claim failed: the chapter claims that the sky is green" in capsys.readouterr().err
+    with pytest.raises(AssertionError, match=r"(?s)2 claim\(s\).*sky is green.*\n- .*water runs uphill") as info:
+        check_claims()
+    assert "its own numbers do not show it" in str(info.value)
+    check_claims()  # reported once, then cleared
+    monkeypatch.setenv("MEDAEXTRA_FAST", "1")
+    assert claim(False, "only the full build can show this", full_only=True)  # skipped in fast mode
+    check_claims()
 
 
 def test_embed_video_inlines_the_clip_and_leaves_nothing_behind(monkeypatch):
@@ -75,3 +80,12 @@ def test_embed_video_inlines_the_clip_and_leaves_nothing_behind(monkeypatch):
     assert notebook.video_settings()["fps"] < 20
     monkeypatch.setenv("MEDAEXTRA_FAST", "0")
     assert notebook.video_settings() == {"fps": 20.0, "width": 384, "height": 224}
+
+
+@pytest.mark.parametrize("text", ["{}", "[]", "no json"])
+def test_refresh_names_a_file_that_is_no_notebook(tmp_path, text):
+    nb = tmp_path / "bad.ipynb"
+    nb.write_text(text)
+    with pytest.raises(ValueError, match=f"{nb}: not a Jupyter notebook"):
+        notebook.refresh_reference_outputs(nb)
+    assert nb.read_text() == text

@@ -128,3 +128,25 @@ def test_every_chapter_checks_claims_in_fast_mode_too(path):
     assert claims, f"{path.name}: no claim() checks"
     assert fast or any(keeps_output({"cell_type": "code", "source": c}) for c in code), \
         f"{path.name}: every check is full-build only"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_every_claim_runs_and_the_last_cell_reports_them_all(path):
+    """claim() records a failure and goes on; the chapter's last cell raises naming every failed claim.
+    A claim in a markdown cell would never run."""
+    cells = load(path)["cells"]
+    last = cells[-1]
+    assert last["cell_type"] == "code" and "".join(last["source"]).startswith("check_claims()"), \
+        f"{path.name}: the last cell must be check_claims()"
+    for i, cell in enumerate(cells):
+        if cell["cell_type"] == "markdown":
+            assert "claim(" not in "".join(cell["source"]), f"{path.name} cell {i}: a claim in prose never runs"
+
+
+def test_a_failing_chapter_does_not_stop_the_book():
+    """The build goes on after a failing notebook and fails at the end (-W --keep-going), so one build
+    shows every failing chapter."""
+    execute = yaml.safe_load((ROOT / "_config.yml").read_text())["execute"]
+    assert execute["raise_on_error"] is False and execute["allow_errors"] is False and execute["show_tb"] is True
+    makefile = (ROOT / "Makefile").read_text()
+    assert makefile.count("-n -W --keep-going") == 2

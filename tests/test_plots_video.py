@@ -67,3 +67,20 @@ def test_record_a_short_walk(tmp_path):
     meta = next(reader)
     assert tuple(meta["size"]) == (96 + V.PANEL_WIDTH, 64) and sum(1 for _ in reader) == 6  # 1.0 .. 1.5 s at 10 fps
     assert trace.t[-1] == pytest.approx(1.5, abs=0.011)
+
+
+def test_a_streamed_video_has_the_bytes_of_the_one_composed_at_the_end(tmp_path):
+    from medaextra.control.presets import preset
+    from medaextra.experiments.walk import sim_for, walk
+    from medaextra.sim.render import Frames
+
+    sp = sim_for("emergent")
+    hook = Frames(sp.control_dt_s, fps=25, windows=((0.5, 1.2),), width=64, height=48)
+    trace = walk(preset("emergent"), seconds=1.2, seed=2, sim=sp, hooks=(hook,))
+    held = V.encode(V.compose(hook.frames, hook.times, trace.t, trace["contact"], title="x"), tmp_path / "a.mp4", 25)
+    _, streamed = V.record(preset("emergent"), tmp_path / "b.mp4", seconds=1.2, seed=2, sim=sp,
+                           windows=((0.5, 1.2),), fps=25, width=64, height=48, title="x")
+    assert held.read_bytes() == streamed.read_bytes()
+    with pytest.raises(ValueError, match="encode.frames"):  # nothing to show: no file
+        V.record(preset("emergent"), tmp_path / "c.mp4", seconds=0.2, seed=2, sim=sp, windows=((5.0, 6.0),))
+    assert not (tmp_path / "c.mp4").exists()

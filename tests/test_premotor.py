@@ -111,3 +111,19 @@ def test_online_denominators_and_the_networks_duty():
         N.online_denominators("wide")
     duty = N.shipped_network("corrected").duty_factor
     assert duty.shape == (6,) and np.all((duty > 0.3) & (duty < 0.9))
+
+
+def test_params_and_metadata_are_checked_when_the_network_is_made():
+    import dataclasses
+
+    from medaextra.control.networks import network_for
+    from medaextra.control.presets import preset
+
+    net = network_for(preset("selforg"))
+    for field, value, allowed in (("params", {"sigma": 0.2}, "an RBFParams"),
+                                  ("metadata", ["not", "a", "dict"], "a dict"),
+                                  ("metadata", {"mi": object()}, "JSON-serialisable"),
+                                  ("metadata", {"mi": float("nan")}, "JSON-serialisable"),
+                                  ("metadata", {1: "x"}, "string keys")):
+        with pytest.raises(ValueError, match=f"PremotorNetwork.{field} = .*{allowed}"):
+            dataclasses.replace(net, **{field: value})

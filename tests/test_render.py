@@ -31,3 +31,14 @@ def test_frames_hook_takes_pictures_at_its_rate_inside_its_windows():
         render.Frames(0.01, fps=200.0)
     with pytest.raises(ValueError, match="Frames.width"):
         render.Frames(0.01, width=8)
+
+
+def test_frames_need_a_rate_that_divides_the_control_rate():
+    assert render.frame_rates(0.01) == (1.0, 2.0, 4.0, 5.0, 10.0, 20.0, 25.0, 50.0, 100.0)
+    assert render.Frames(0.01, fps=12.5).every == 8
+    for fps in (30.0, 60.0, 3.0, 0.7):
+        with pytest.raises(ValueError, match="Frames.fps.*divisor of the 100 Hz"):
+            render.Frames(0.01, fps=fps)
+    pictures = []
+    hook = render.Frames(0.01, fps=50.0, width=32, height=32, sink=lambda p, t: pictures.append(t))
+    assert hook.sink is not None and hook.frames == []

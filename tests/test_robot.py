@@ -40,7 +40,7 @@ def test_joint_limits_and_initial_pose():
 
 
 @pytest.mark.parametrize("field, value, match", [
-    ("scale", -1.0, r"RobotGeometry\.scale = -1\.0 is invalid: must be > 0"),
+    ("scale", -1.0, r"RobotGeometry\.scale = -1\.0 is invalid: must be in \[1, 20\]"),
     ("femur_m", (0.1, 0.0, 0.1), r"RobotGeometry\.femur_m = \(0\.1, 0\.0, 0\.1\) is invalid: must be all finite and > 0"),
     ("tibia_m", (0.1, 0.1), r"RobotGeometry\.tibia_m = .* must be a tuple of 3 values"),
     ("tc_x_m", (0.1, 0.2, 0.3), r"RobotGeometry\.tc_x_m = .* strictly decreasing"),
@@ -64,3 +64,30 @@ def test_the_scene_constants_follow_from_the_tables():
     assert THESIS_SCENE_KG == pytest.approx(18.0242, abs=1e-12)  # §2.4
     assert CONTACT_THRESHOLD_FRACTION * THESIS_SCENE_KG * 9.81 == pytest.approx(5.0)  # §4.3 step 7
     assert BODY_LENGTH_M == pytest.approx(5 * 97.7e-3)  # 5 x Table 4.1
+
+
+def test_scale_scales_the_robot_and_is_bounded():
+    RobotGeometry = m.RobotGeometry
+    import re
+    from dataclasses import replace
+
+    from medaextra.body.urdf import urdf_text
+    from medaextra.control.presets import preset
+    from medaextra.experiments.walk import walk
+
+    base = RobotGeometry()
+    small = replace(base, scale=4.0)
+    assert base.length_factor == 1.0 and base.body_cylinders is base.body
+    np.testing.assert_allclose(small.leg_lengths_m, base.leg_lengths_m * 0.8)
+    np.testing.assert_allclose(small.tc_positions_m, base.tc_positions_m * 0.8)
+    assert small.body_length_m == pytest.approx(base.body_length_m * 0.8)
+    assert small.reference_body_length_m == pytest.approx(0.8 * base.reference_body_length_m)
+    lengths = [re.findall(r'length="([0-9.e-]+)"', urdf_text(g)) for g in (base, small)]
+    assert len(lengths[0]) == len(lengths[1]) and lengths[0] != lengths[1]
+    assert float(lengths[1][0]) == pytest.approx(0.8 * float(lengths[0][0]))
+    walks = [walk(preset("corrected", alpha=0.1), seconds=1.5, seed=1, geometry=g) for g in (base, small)]
+    assert walks[0].distance_m != walks[1].distance_m
+    assert walks[1].body_length_m == small.reference_body_length_m
+    for bad in (0.5, 21.0, 1e300, float("nan")):
+        with pytest.raises(ValueError, match="RobotGeometry.scale"):
+            replace(base, scale=bad)

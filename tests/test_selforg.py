@@ -120,3 +120,48 @@ def test_a_disabled_leg_stays_off_the_floor():
     late = rec.t > 5.5
     assert rec.foot_force[late, 1].max() == 0.0  # RM never touches again
     assert rec.foot_force[late][:, [0, 2, 3, 4, 5]].sum(axis=1).mean() > 0.8 * rec.weight_n  # the others carry it
+
+
+@pytest.fixture
+def not_a_scheduler():
+    """Two loopback peers that are not Dask schedulers: a listener that never answers, an HTTP server."""
+    import http.server
+    import socket
+    import threading
+
+    silent = socket.socket()
+    silent.bind(("127.0.0.1", 0))
+    silent.listen(8)
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), http.server.BaseHTTPRequestHandler)
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    garbage = socket.socket()  # answers with a frame header that claims exabytes
+    garbage.bind(("127.0.0.1", 0))
+    garbage.listen(8)
+
+    def blurt():
+        while True:
+            try:
+                conn, _ = garbage.accept()
+                conn.sendall(b"\xff" * 64)
+            except OSError:
+                return
+
+    threading.Thread(target=blurt, daemon=True).start()
+    yield {"garbage": f"tcp://127.0.0.1:{garbage.getsockname()[1]}", "silent": f"tcp://127.0.0.1:{silent.getsockname()[1]}", "http": f"tcp://127.0.0.1:{httpd.server_address[1]}",
+           "http-scheme": f"http://127.0.0.1:{httpd.server_address[1]}"}
+    httpd.shutdown()
+    silent.close()
+    garbage.close()
+
+
+@pytest.mark.parametrize("peer", ["silent", "http", "http-scheme", "garbage"])
+def test_a_peer_that_is_not_a_scheduler_is_a_clear_error_within_the_timeout(not_a_scheduler, peer, monkeypatch):
+    import time
+
+    pytest.importorskip("distributed")
+    monkeypatch.setattr(S, "run_seed", lambda *a: pytest.fail("no seed may run"))
+    start = time.monotonic()
+    with pytest.raises(ValueError, match=r"run_seeds\.scheduler = .* is invalid: must be the address of a running "
+                                         r"Dask scheduler"):
+        S.run_seeds(S.SelforgParams(seconds=6.0), [1], scheduler=not_a_scheduler[peer], timeout_s=2.0)
+    assert time.monotonic() - start < 2.0 + 6.0  # the timeout plus the hard deadline's margin, not minutes

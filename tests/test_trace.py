@@ -80,3 +80,16 @@ def test_phase_coherence_of_locked_and_drifting_legs():
     assert mean[1] == pytest.approx(np.pi / 2)
     with pytest.raises(ValueError, match="no ticks"):
         phase_coherence(cpg, t, 50.0, 60.0)
+
+
+def test_csv_keeps_the_schema_1_names_as_aliases(tmp_path):
+    import pandas as pd
+
+    from medaextra.sim.trace import LEGACY_CSV_ALIASES
+
+    make_trace().to_csv(tmp_path / "w.csv")
+    frame = pd.read_csv(tmp_path / "w.csv")
+    assert list(LEGACY_CSV_ALIASES) == ["force", "o1", "o2"]
+    assert (frame["force_LH"] == frame["foot_force_LH"]).all() and list(frame.columns)[-1].startswith(("force_", "o"))
+    make_trace().to_csv(tmp_path / "lean.csv", legacy_columns=False)
+    assert "force_RF" not in pd.read_csv(tmp_path / "lean.csv")

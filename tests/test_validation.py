@@ -2,6 +2,7 @@
 
 import dataclasses
 import math
+import re
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -129,3 +130,54 @@ def test_regressions_named_in_the_audit():
         SelforgParams(overrides=(("no_such_field", 1.0),))
     with pytest.raises(ValueError, match=r"ControllerParams\.gate"):
         SelforgParams(overrides=(("gate", "sometimes"),))
+
+
+# ---- every numeric field of the frozen parameter dataclasses has a physical range ----
+
+def _parameter_classes():
+    import dataclasses
+    import importlib
+    import pkgutil
+
+    found = {}
+    for package in ("medaextra.control", "medaextra.sim", "medaextra.body", "medaextra.experiments",
+                    "medaextra.analysis"):
+        for info in pkgutil.iter_modules(importlib.import_module(package).__path__):
+            module = importlib.import_module(f"{package}.{info.name}")
+            for obj in vars(module).values():
+                if (isinstance(obj, type) and dataclasses.is_dataclass(obj) and obj.__module__ == module.__name__
+                        and obj.__dataclass_params__.frozen):
+                    found[obj.__qualname__] = obj
+    return found
+
+
+def _numeric_fields():
+    import dataclasses
+
+    out = []
+    for name, cls in sorted(_parameter_classes().items()):
+        try:
+            base = cls()
+        except TypeError:  # no defaults: a result type, not parameters
+            continue
+        for f in dataclasses.fields(cls):
+            value = getattr(base, f.name)
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                out.append(pytest.param(cls, f.name, id=f"{name}.{f.name}"))
+    return out
+
+
+NEGATIVE_IS_MEANINGFUL = {  # -1 is a valid value of these (angles, signed weights and offsets)
+    "ControllerParams.hold_angle_deg", "ControllerParams.hold_lead", "CPGParams.w_cross", "CPGParams.bias",
+    "RBFParams.initial_weight", "Slope.angle_deg", "CPGParams.mi"}
+
+
+@pytest.mark.parametrize("cls, name", _numeric_fields())
+def test_absurd_values_of_every_numeric_parameter_are_refused_naming_the_field(cls, name):
+    import dataclasses
+
+    base = cls()
+    bad = [1e300] + ([] if f"{cls.__qualname__}.{name}" in NEGATIVE_IS_MEANINGFUL else [-1])
+    for value in bad:
+        with pytest.raises(ValueError, match=re.escape(name)):
+            dataclasses.replace(base, **{name: value})

@@ -108,3 +108,26 @@ def _pid_after(seconds):
 
 def _fail_on_zero(x):
     return 1.0 / x
+
+
+@pytest.mark.parametrize("body", [
+    "print(run_parallel(abs, [-1, -2, -3], 2))",  # seen in the script's source before any worker starts
+    # source that cannot tell (the check fooled): the worker refuses and the parent stops at its death
+    "import medaextra.workers as w\nw.unguarded_main_call = lambda: None\nprint(w.run_parallel(abs, [-1, -2], 2))",
+])
+def test_an_unguarded_script_is_refused_instead_of_respawning_for_ever(tmp_path, body):
+    script = tmp_path / "noguard.py"
+    script.write_text("from medaextra.workers import run_parallel\n" + body + "\n")
+    run = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, timeout=60,
+                         env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    assert run.returncode != 0
+    assert 'if __name__ == "__main__":' in run.stderr, run.stderr[-2000:]
+
+
+def test_a_guarded_script_runs(tmp_path):
+    script = tmp_path / "guarded.py"
+    script.write_text("from medaextra.workers import run_parallel\n\nif __name__ == '__main__':\n"
+                      "    print(run_parallel(abs, [-1, -2, -3], 2))\n")
+    run = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, timeout=60,
+                         env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    assert run.returncode == 0 and run.stdout.strip() == "[1, 2, 3]", run.stderr[-2000:]

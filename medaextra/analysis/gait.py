@@ -25,7 +25,7 @@ import numpy as np
 from medaextra.analysis.footfalls import debounce, duty_factor, liftoffs
 from medaextra.cache import json_ready
 from medaextra.legs import MIRROR_INDEX
-from medaextra.validation import check_int, check_positive
+from medaextra.validation import check_in_range, check_int, check_positive
 
 TEMPLATES: dict[str, tuple[float, ...]] = {
     # lift-off phase of RF RM RH LF LM LH relative to LH (cycles)
@@ -211,8 +211,9 @@ class LockCriterion:
 
     def __post_init__(self) -> None:
         check_int("LockCriterion", "window", self.window, 2, 10_000)
-        check_positive("LockCriterion", "std_max_rad", self.std_max_rad)
-        check_positive("LockCriterion", "cv_max", self.cv_max)
+        # a circular std above 2 pi and a period CV above 1 accept any phases: no criterion
+        check_in_range("LockCriterion", "std_max_rad", self.std_max_rad, 0.0, 2 * np.pi, low_open=True)
+        check_in_range("LockCriterion", "cv_max", self.cv_max, 0.0, 1.0, low_open=True)
 
 
 PATTERN_TOLERANCE_CYCLES: float = 0.10  # chapter 9: two phase vectors within 0.1 cycle are one pattern

@@ -244,10 +244,15 @@ STANDING_DEPTH_M: float = 0.13
 """Foot-centre depth below the body axis of the default start pose, m (chapter 3: every foot on the floor)."""
 
 
-def start_pose(geometry: RobotGeometry | None = None, depth_m: float = STANDING_DEPTH_M) -> np.ndarray:
+def start_pose(geometry: RobotGeometry | None = None, depth_m: float | None = None) -> np.ndarray:
     """The documented start and neutral pose, shape (6, 3), rad.
 
     TC +30 / 0 / -40 deg (scene pose, §2.4), CTr +20 / +10 / +20 deg, FTi solved so that every foot
-    centre is ``depth_m`` below the body axis (see :func:`medaextra.body.kinematics.foot_depth_pose`).
+    centre is ``depth_m`` below the body axis (see :func:`medaextra.body.kinematics.foot_depth_pose`;
+    default :data:`STANDING_DEPTH_M` x the geometry's ``length_factor``, so a scaled robot stands in
+    the same pose).
     """
+    if depth_m is None:
+        factor = (geometry or RobotGeometry()).length_factor
+        depth_m = STANDING_DEPTH_M if factor == 1.0 else STANDING_DEPTH_M * factor
     return foot_depth_pose(depth_m, geometry=geometry)

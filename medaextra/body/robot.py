@@ -14,6 +14,7 @@ from medaextra.legs import LEGS, SEGMENT_INDEX, SEGMENTS, SIDE_SIGN
 from medaextra.validation import (
     check_all_positive,
     check_finite,
+    check_in_range,
     check_positive,
     check_text,
     check_tuple,
@@ -22,6 +23,8 @@ from medaextra.validation import (
 
 INSECT_SCALE: float = 5.0  # §2.4: the robot is 5x the insect
 """Length ratio of the robot to the insect."""
+SCALE_RANGE: tuple[float, float] = (1.0, 20.0)  # design choice: from insect size to a 2-m robot
+"""Allowed :attr:`RobotGeometry.scale`."""
 MAX_JOINT_TORQUE_NM: float = 30.0  # §2.4: at most 30 N m on all 18 joints
 MAX_JOINT_VELOCITY_RAD_S: float = 8.727  # §2.4: 500 deg/s (the left mid FTi at 100 deg/s, bug 17, is not copied)
 
@@ -85,12 +88,20 @@ class RobotGeometry:
     at 5x the insect's lengths. :func:`insect_scaled_lengths` derives the same lengths from
     Table 4.2 so the two can be compared.
 
+    Every length field is given at the scene's scale (:data:`INSECT_SCALE`, 5x); the robot is built
+    at ``scale``: each length (links, TC positions, diameters, body cylinders, and what the
+    kinematics and the URDF derive from them) is the field times :attr:`length_factor`
+    (``scale / 5``). Angles do not change; masses are the mass model's
+    (``SimParams(masses=insect_proportional_masses(scale))`` for the insect's at constant density).
+    The derived properties (``leg_lengths_m``, ``tc_positions_m``, ``body_cylinders``, the radii)
+    are the built robot's.
+
     Attributes
     ----------
     scale : float
-        Robot length / insect length (§2.4: 5).
+        Robot length / insect length (§2.4: 5), in [1, 20].
     coxa_m, femur_m, tibia_m : tuple of 3 float
-        Segment lengths, m, (fore, mid, hind). The scene's mid/hind "tibia" includes the tarsus.
+        Segment lengths at 5x, m, (fore, mid, hind). The scene's mid/hind "tibia" includes the tarsus.
     tc_x_m : tuple of 3 float
         x of each TC joint, m, robot frame (origin at the abdomen centre).
     tc_half_width_m : float
@@ -132,7 +143,7 @@ class RobotGeometry:
 
     def __post_init__(self) -> None:
         owner = "RobotGeometry"
-        check_positive(owner, "scale", self.scale)
+        check_in_range(owner, "scale", self.scale, SCALE_RANGE[0], SCALE_RANGE[1])
         for name in ("coxa_m", "femur_m", "tibia_m"):
             check_tuple(owner, name, getattr(self, name), 3)
             check_all_positive(owner, name, getattr(self, name))
@@ -142,7 +153,8 @@ class RobotGeometry:
         if not self.tc_x_m[0] > self.tc_x_m[1] > self.tc_x_m[2]:
             raise invalid(owner, "tc_x_m", self.tc_x_m, "strictly decreasing from fore to hind")
         for name in ("tc_half_width_m", "leg_diameter_m", "foot_diameter_m", "body_diameter_m"):
-            check_positive(owner, name, getattr(self, name))
+            # insect-scale widths of millimetres; half a metre is already wider than the whole robot
+            check_in_range(owner, name, getattr(self, name), 0.0, 0.5, low_open=True)
         if (not isinstance(self.body, tuple) or not self.body
                 or not all(isinstance(b, BodySegment) for b in self.body)):
             raise invalid(owner, "body", self.body, "a tuple of at least one BodySegment")
@@ -174,11 +186,47 @@ class RobotGeometry:
         if not lo < hi:
             raise invalid("RobotGeometry", name, lim, "(low, high) with low < high")
 
+    # ---- the built robot's lengths (the fields x length_factor) ----
+    @property
+    def length_factor(self) -> float:
+        """``scale / INSECT_SCALE``: the built robot's lengths over the fields' (1.0 at the default 5x)."""
+        return self.scale / INSECT_SCALE
+
+    def _scaled(self, value):
+        f = self.length_factor
+        return value if f == 1.0 else value * f  # exactly the fields at the default scale
+
+    @property
+    def body_cylinders(self) -> tuple[BodySegment, ...]:
+        """The body cylinders as built (lengths and centres x :attr:`length_factor`)."""
+        if self.length_factor == 1.0:
+            return self.body
+        return tuple(BodySegment(name=b.name, length_m=self._scaled(b.length_m), centre_x_m=self._scaled(b.centre_x_m))
+                     for b in self.body)
+
+    @property
+    def body_radius_m(self) -> float:
+        return self._scaled(self.body_diameter_m) / 2
+
+    @property
+    def leg_radius_m(self) -> float:
+        return self._scaled(self.leg_diameter_m) / 2
+
+    @property
+    def foot_radius_m(self) -> float:
+        return self._scaled(self.foot_diameter_m) / 2
+
+    @property
+    def reference_body_length_m(self) -> float:
+        """``scale`` x the insect's body length (Table 4.1), m: the body length of speeds in BL/s
+        (:data:`BODY_LENGTH_M` at 5x)."""
+        return self.scale * BODY_LENGTH_MM["body"].mean * 1e-3
+
     # ---- derived values (per segment) ----
     @property
     def segment_lengths_m(self) -> np.ndarray:
-        """Coxa, femur, tibia lengths per segment, shape (3, 3) [segment, joint link], m."""
-        return np.array([self.coxa_m, self.femur_m, self.tibia_m]).T
+        """Coxa, femur, tibia lengths per segment as built, shape (3, 3) [segment, joint link], m."""
+        return self._scaled(np.array([self.coxa_m, self.femur_m, self.tibia_m]).T)
 
     @property
     def joint_limits_by_segment(self) -> np.ndarray:
@@ -188,8 +236,8 @@ class RobotGeometry:
     @property
     def body_length_m(self) -> float:
         """Tip-to-tip length of the body cylinders, m (§2.4: 0.4265)."""
-        lo = min(s.centre_x_m - s.length_m / 2 for s in self.body)
-        hi = max(s.centre_x_m + s.length_m / 2 for s in self.body)
+        lo = min(s.centre_x_m - s.length_m / 2 for s in self.body_cylinders)
+        hi = max(s.centre_x_m + s.length_m / 2 for s in self.body_cylinders)
         return hi - lo
 
     # ---- derived values (per leg, LEGS order) ----
@@ -201,8 +249,8 @@ class RobotGeometry:
     @property
     def tc_positions_m(self) -> np.ndarray:
         """TC joint positions, shape (6, 3), m, robot frame."""
-        x = np.asarray(self.tc_x_m)[SEGMENT_INDEX]
-        return np.stack([x, SIDE_SIGN * self.tc_half_width_m, np.zeros(6)], axis=1)
+        x = self._scaled(np.asarray(self.tc_x_m))[SEGMENT_INDEX]
+        return np.stack([x, SIDE_SIGN * self._scaled(self.tc_half_width_m), np.zeros(6)], axis=1)
 
     @property
     def joint_limits(self) -> np.ndarray:

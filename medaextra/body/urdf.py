@@ -61,11 +61,11 @@ def body_inertia(geometry: RobotGeometry, masses: MassModel) -> BodyInertia:
         raise ValueError(f"MassModel.body_kg has {len(masses.body_kg)} entries; the geometry has "
                          f"{len(geometry.body)} body segments")
     m = np.asarray(masses.body_kg, float)
-    x = np.array([s.centre_x_m for s in geometry.body])
+    x = np.array([s.centre_x_m for s in geometry.body_cylinders])
     com_x = float((m * x).sum() / m.sum())
-    r = geometry.body_diameter_m / 2
+    r = geometry.body_radius_m
     ixx = iyy = izz = 0.0
-    for mi, seg in zip(m, geometry.body):
+    for mi, seg in zip(m, geometry.body_cylinders):
         axial, perp = cylinder_inertia(mi, r, seg.length_m)
         dx2 = (seg.centre_x_m - com_x) ** 2
         ixx += axial
@@ -110,17 +110,17 @@ def urdf_text(geometry: RobotGeometry | None = None, masses: MassModel | str = "
     out = ['<?xml version="1.0"?>', f'<robot name="medaextra_{escape(mm.name)}">']
     out += [f'<material name="{k}"><color rgba="{v}"/></material>' for k, v in _COLOURS.items()]
     b = body_inertia(geo, mm)
-    rb = geo.body_diameter_m / 2
+    rb = geo.body_radius_m
     body = ['<link name="body">', _inertial(b.mass_kg, b.com_m, *b.inertia)]
-    for seg in geo.body:
+    for seg in geo.body_cylinders:
         g = f'<cylinder radius="{_f(rb)}" length="{_f(seg.length_m)}"/>'
         for kind in ("visual", "collision"):
             body.append(_shape(kind, g, (seg.centre_x_m, 0, 0), (0, np.pi / 2, 0),
                                "body" if kind == "visual" else ""))
     body.append("</link>")
     out += body
-    rl = geo.leg_diameter_m / 2
-    rf = geo.foot_diameter_m / 2
+    rl = geo.leg_radius_m
+    rf = geo.foot_radius_m
     tc = geo.tc_positions_m
     lengths = geo.leg_lengths_m
     limits = geo.joint_limits

@@ -46,6 +46,7 @@ from medaextra.control.forward_model import ForwardModelParams, contact_error, f
 from medaextra.control.learning import BudgetParams, DualRateParams, budget_step, dual_rate_step
 from medaextra.control.networks import NETWORKS, ONLINE_KERNELS, network_for, online_denominators
 from medaextra.control.premotor import PremotorNetwork
+from medaextra.settings import perturbed
 from medaextra.validation import check_choice, check_in_range, check_instance, invalid
 
 CONTROL_TICK_S: float = 0.01  # §2.1: one CPG step per 10-ms simulation step (ControllerParams.period_s)
@@ -257,12 +258,15 @@ class StepOutput:
 
 
 def initial_state(params: ControllerParams, model: ControllerModel, rng: np.random.Generator) -> ControllerState:
-    """CPGs at (0, 0) or at random phases of their limit cycle (drawn from ``rng``); alpha 0."""
+    """CPGs at (0, 0) or at random phases of their limit cycle (drawn from ``rng``); alpha 0. With
+    ``MEDAEXTRA_PERTURB`` set the CPG outputs move by that amount (O(1) outputs: scale 1), drawn apart
+    from ``rng`` so that everything else the seed draws stays the same."""
     if params.initial_phases == "identical":
         o = np.zeros((6, 2))
     else:
         orbit, per, _ = limit_cycle(params.mi)
         o = orbit[1 + (rng.uniform(0.0, 1.0, 6) * per).astype(int)].copy()
+    o = perturbed(o, "initial CPG state", scale=1.0)
     z = np.zeros(6)
     return ControllerState(o=o, a=np.zeros((6, 2)), lp=z.copy(), k_fast=z.copy(), k_slow=z.copy(), error_mean=z.copy(), alpha=z.copy(),
                            force_buffer=np.zeros((6, params.force.window)), hold_time=z.copy(), stand_sum=z.copy(),

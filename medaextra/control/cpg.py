@@ -54,9 +54,11 @@ class CPGParams:
 
     def __post_init__(self) -> None:
         check_in_range("CPGParams", "mi", self.mi, -0.17, 1.0)
-        check_finite("CPGParams", "w_self", self.w_self)
-        check_finite("CPGParams", "w_cross", self.w_cross)
-        check_finite("CPGParams", "bias", self.bias)
+        # SO(2) weights alpha (cos phi, sin phi) with alpha just above 1 (the thesis's 1.4, 0.18): a self
+        # weight <= 0 or above 10 drives tanh neurons into saturation, not into a limit cycle
+        check_in_range("CPGParams", "w_self", self.w_self, 0.0, 10.0, low_open=True)
+        check_in_range("CPGParams", "w_cross", self.w_cross, -10.0, 10.0)  # its sign sets the rotation
+        check_in_range("CPGParams", "bias", self.bias, -1.0, 1.0)  # an input beyond +-1 saturates tanh
 
     @property
     def weights(self) -> np.ndarray:
@@ -149,7 +151,15 @@ def period(mi: float | None = None, params: CPGParams | None = None, transient: 
     params = params or CPGParams()
     if mi is not None:
         params = CPGParams(mi=mi, w_self=params.w_self, w_cross=params.w_cross, bias=params.bias)
+    if params.mi <= MIN_OSCILLATING_MI and params == CPGParams(mi=params.mi):
+        # the documented bound, not the measured one (~0.008176), so that the message and the check agree
+        raise ValueError(_no_rhythm(params))
     return _period(params, transient, cycles, max_steps)
+
+
+def _no_rhythm(params: CPGParams) -> str:
+    return (f"CPGParams.mi = {params.mi!r} does not oscillate: the SO(2) network settles to a fixed point "
+            f"(it needs MI > {MIN_OSCILLATING_MI} with bias {params.bias})")
 
 
 @lru_cache(maxsize=256)
@@ -180,8 +190,7 @@ def _long_period(params: CPGParams, transient: int, cycles: int, max_steps: int)
         if len(crossings) > cycles:
             return float((crossings[-1] - crossings[0]) / (len(crossings) - 1))
         if np.abs(np.diff(block[-100:], axis=0)).max() < 1e-12:
-            raise ValueError(f"CPGParams.mi = {params.mi!r} does not oscillate: the SO(2) network settles to a "
-                             f"fixed point (it needs MI > {MIN_OSCILLATING_MI} with bias {params.bias})")
+            raise ValueError(_no_rhythm(params))
         state, done = block[-1], done + chunk
     raise ValueError(f"CPGParams.mi = {params.mi!r}: fewer than {cycles} cycles in {max_steps} steps "
                      f"(the rhythm is too slow to measure this close to MI = {MIN_OSCILLATING_MI})")

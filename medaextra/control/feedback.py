@@ -67,7 +67,7 @@ class ForceParams:
     def __post_init__(self) -> None:
         owner = "ForceParams"
         check_int(owner, "window", self.window, 1, 1000)
-        check_non_negative(owner, "noise_n", self.noise_n)
+        check_in_range(owner, "noise_n", self.noise_n, 0.0, 100.0)  # N; the 18-kg robot weighs about 180 N
         check_choice(owner, "normalisation", self.normalisation, NORMALISATIONS)
         check_finite_tuple(owner, "stand_window_s", self.stand_window_s, 2)
         lo, hi = self.stand_window_s
@@ -106,11 +106,11 @@ def neighbour_drive(alpha: np.ndarray, f_tilde: np.ndarray, params: FeedbackPara
 
 
 def tegotae_drive(alpha: np.ndarray, f_tilde: np.ndarray, params: FeedbackParams) -> np.ndarray:
-    """A Tegotae rule with weighted neighbours (:cite:`owaki2017`), written for the SO(2) CPG:
+    """A Tegotae rule with weighted neighbours in the spirit of :cite:`owaki2017` (whose figure gives which
+    neighbours feed each leg), written for the SO(2) CPG:
     ``alpha_i F_tilde_i - g sum_j w_ij F_tilde_j``, with ``w_ij`` the ipsilateral anterior, ipsilateral
     posterior or contralateral weight of :class:`FeedbackParams` (:meth:`FeedbackParams.weights`).
-    Own load holds a leg in stance (the ``sigma_1`` term of the phase-oscillator form); its neighbours'
-    load pushes it on (``sigma_2``, here ``g``)."""
+    Own load holds a leg in stance; its neighbours' load pushes it on (with gain ``g``)."""
     return alpha * f_tilde - params.neighbour_gain * (params.weights() @ f_tilde)
 
 
@@ -132,19 +132,22 @@ class FeedbackParams:
         g of the ``neighbour`` and ``tegotae`` rules (the neighbour load's gain; the own load's is alpha).
     anterior_weight, posterior_weight, contralateral_weight : float
         ``tegotae``: weight of the ipsilateral leg in front, the one behind, and the contralateral
-        partner (:cite:`owaki2017` report 0.7, 0.1 and 0.2 for their hexapod; the defaults).
+        partner. The defaults 0.7, 0.1 and 0.2 are the book's choice: secondary descriptions of
+        :cite:`owaki2017` give these values for its hexapod, but we could not verify them in the paper's
+        text, so they are not presented as the paper's.
     """
 
     rule: Literal["local", "neighbour", "tegotae"] = "local"
     neighbour_gain: float = 0.0
-    anterior_weight: float = 0.7  # Owaki et al. 2017, as reported
-    posterior_weight: float = 0.1  # Owaki et al. 2017, as reported
-    contralateral_weight: float = 0.2  # Owaki et al. 2017, as reported
+    anterior_weight: float = 0.7  # the book's choice (second-hand for Owaki et al. 2017, not verified)
+    posterior_weight: float = 0.1  # the book's choice (second-hand for Owaki et al. 2017, not verified)
+    contralateral_weight: float = 0.2  # the book's choice (second-hand for Owaki et al. 2017, not verified)
 
     def __post_init__(self) -> None:
         check_choice("FeedbackParams", "rule", self.rule, tuple(RULES))
         for name in ("neighbour_gain", "anterior_weight", "posterior_weight", "contralateral_weight"):
-            check_non_negative("FeedbackParams", name, getattr(self, name))
+            # gains on normalised loads (O(1)); 10 times the load already swamps every other term
+            check_in_range("FeedbackParams", name, getattr(self, name), 0.0, 10.0)
 
     def weights(self) -> np.ndarray:
         """The ``tegotae`` rule's neighbour weights ``w_ij`` (6, 6): row i weighs the legs that drive leg i."""
@@ -208,8 +211,8 @@ class GateParams:
     def __post_init__(self) -> None:
         owner = "GateParams"
         check_choice(owner, "mode", self.mode, GATES)
-        check_positive(owner, "timeout_s", self.timeout_s)
-        check_non_negative(owner, "descent_m_s", self.descent_m_s)
+        check_in_range(owner, "timeout_s", self.timeout_s, 0.0, 10.0, low_open=True)  # s; a step cycle is < 2 s
+        check_in_range(owner, "descent_m_s", self.descent_m_s, 0.0, 1.0)  # m/s; a foot falls 2 cm in a swing
         check_in_range(owner, "descent_max_m", self.descent_max_m, 0.0, 0.2)
 
 

@@ -46,8 +46,9 @@ class ForwardModelParams:
         owner = "ForwardModelParams"
         check_in_range(owner, "lam", self.lam, 1e-9, 1.0)
         check_choice(owner, "polarity", self.polarity, ("thesis", "intended"))
-        check_finite(owner, "epsilon", self.epsilon)
-        check_finite(owner, "threshold", self.threshold)
+        # thresholds on the low-passed 0/1 stance label, which stays in [0, 1]
+        check_in_range(owner, "epsilon", self.epsilon, 0.0, 1.0)
+        check_in_range(owner, "threshold", self.threshold, 0.0, 1.0)
 
 
 def forward_model_step(lp: np.ndarray, fp: np.ndarray, params: ForwardModelParams) -> tuple[np.ndarray, np.ndarray]:

@@ -33,8 +33,8 @@ class DualRateParams:
     def __post_init__(self) -> None:
         for name in ("a_fast", "a_slow"):
             check_in_range("DualRateParams", name, getattr(self, name), 0.0, 1.0 - 1e-12)
-        for name in ("b_fast", "b_slow"):
-            check_non_negative("DualRateParams", name, getattr(self, name))
+        for name in ("b_fast", "b_slow"):  # error gains per step (0.006, 0.0004): above 1 alpha jumps by the error
+            check_in_range("DualRateParams", name, getattr(self, name), 0.0, 1.0)
 
     def fixed_point(self, error: float = 1.0) -> float:
         """alpha reached for a constant ``error``: ``error (B_f/(1-A_f) + B_s/(1-A_s))`` (0.2140 for 1)."""

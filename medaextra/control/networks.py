@@ -9,6 +9,7 @@ online-kernel choice (bug 2).
 
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import lru_cache
 
 import numpy as np
@@ -23,6 +24,7 @@ from medaextra.control.premotor import PremotorNetwork, Training, load, train
 from medaextra.control.rbf import THESIS_WINDOW, phase_offset_for
 from medaextra.data.footloops import analyse_recording
 from medaextra.paths import DATA_DIR
+from medaextra.settings import perturbation, perturbed
 from medaextra.validation import invalid
 
 DERIVED: dict[str, str] = {
@@ -89,11 +91,23 @@ def _aligned(traj, mi: float, hold_angle_deg: float, hold_lead: float) -> Premot
 def network_for(params) -> PremotorNetwork:
     """The network a :class:`~medaextra.control.controller.ControllerParams` names: a shipped one
     (``network="thesis"`` or ``"corrected"``, read from ``data/derived``) or, for ``"aligned"``, one
-    trained for it (:func:`aligned_network`)."""
+    trained for it (:func:`aligned_network`); its weights moved by ``MEDAEXTRA_PERTURB``
+    (:func:`perturbed_network`) when that is set."""
     if params.network == "aligned":
-        return aligned_network(params.mi, params.hold_angle_deg, params.hold_lead, params.trajectory,
-                               duty=params.stance_duty)
-    return shipped_network(params.network)
+        net = aligned_network(params.mi, params.hold_angle_deg, params.hold_lead, params.trajectory,
+                              duty=params.stance_duty)
+    else:
+        net = shipped_network(params.network)
+    return perturbed_network(net)
+
+
+def perturbed_network(net: PremotorNetwork) -> PremotorNetwork:
+    """``net`` with its weights moved by the relative perturbation ``MEDAEXTRA_PERTURB``
+    (:func:`medaextra.settings.perturbed`; the same network when it is unset), which stands in for
+    another CPU's rounding of the training."""
+    if perturbation() == 0.0:
+        return net
+    return replace(net, weights=perturbed(net.weights, "network weights"))
 
 
 THESIS_ONLINE_SIGMA: tuple[float, ...] = (0.2, 0.12, 0.15, 0.2, 0.12, 0.15)  # §4.3 step 5, legs RF..LH

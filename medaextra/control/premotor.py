@@ -19,7 +19,6 @@ same bytes) with their metadata (:func:`save`, :func:`load`). Which network a co
 
 from __future__ import annotations
 
-import hashlib
 import io
 import json
 import time
@@ -64,7 +63,7 @@ class PremotorNetwork:
     params : RBFParams
     metadata : dict
         ``mi``, ``centers`` (method), ``window``, ``phase_offset``, ``method`` (delta/closed),
-        ``preset``, ``training_sha256``, ``source``.
+        ``preset``, ``source``.
     """
     centers: np.ndarray
     weights: np.ndarray
@@ -79,6 +78,15 @@ class PremotorNetwork:
             raise invalid("PremotorNetwork", "weights", w.shape, f"shape (6, {c.shape[1]}, {len(OUTPUTS)})")
         if not (np.all(np.isfinite(c)) and np.all(np.isfinite(w))):
             raise invalid("PremotorNetwork", "weights", "non-finite values", "finite centres and weights")
+        if not isinstance(self.params, RBFParams):
+            raise invalid("PremotorNetwork", "params", self.params, "an RBFParams")
+        if not isinstance(self.metadata, dict) or not all(isinstance(k, str) for k in self.metadata):
+            raise invalid("PremotorNetwork", "metadata", self.metadata, "a dict with string keys")
+        try:  # save() writes it as JSON: fail here, naming it, not there with a TypeError
+            json.dumps(self.metadata, allow_nan=False)
+        except (TypeError, ValueError, RecursionError) as exc:
+            raise invalid("PremotorNetwork", "metadata", self.metadata,
+                          f"JSON-serialisable values (strings, finite numbers, lists, dicts, None): {exc}") from None
 
     @property
     def duty_factor(self) -> np.ndarray:
@@ -154,14 +162,6 @@ class PhaseTable:
 def training_targets(traj: JointTrajectory) -> np.ndarray:
     """Targets of one cycle: the three joint angles and the stance label, shape (n, 6, 4)."""
     return np.concatenate([traj.angles, traj.stance[..., None].astype(float)], axis=-1)
-
-
-def _sha256(*arrays: np.ndarray, extra: str = "") -> str:
-    h = hashlib.sha256()
-    for a in arrays:
-        h.update(np.ascontiguousarray(a, dtype=float).tobytes())
-    h.update(extra.encode())
-    return h.hexdigest()
 
 
 @dataclass(frozen=True)
@@ -301,8 +301,9 @@ def train(traj: JointTrajectory, centers: str = "thesis", mi: float = 0.1, windo
     wall = time.perf_counter() - t0
     meta = {"mi": mi, "centers": centers, "window": window,
             "phase_offset": (np.asarray(phase_offset, float).tolist() if centers == "uniform" else None),
-            "preset": preset or traj.preset, "trajectories": traj.preset, "source": traj.source,
-            "training_sha256": _sha256(centers6, targets, extra=json.dumps(asdict(p), sort_keys=True))}
+            "preset": preset or traj.preset, "trajectories": traj.preset, "source": traj.source}
+    # No hash of the trained floats: they differ between CPUs in the last bits (BLAS kernels), and the
+    # metadata says only what is the same on every machine.
     return Training(
         delta=PremotorNetwork(centers6, res.weights, p, {**meta, "method": "delta"}),
         closed=PremotorNetwork(centers6, w_closed, p, {**meta, "method": "closed"}),

@@ -18,8 +18,8 @@ from medaextra.validation import invalid
 SELFORG_ALPHA: float = 0.03  # chapter 9: the fixed alpha of the selforg preset (its alpha scan)
 
 EMERGENT_MI: float = 0.1  # chapter 10: the scan's operating point
-EMERGENT_ALPHA: float = 0.015  # chapter 10: the scan's operating point (sigma_1, own load)
-EMERGENT_NEIGHBOUR_RATIO: float = 1.0 / 3.0  # chapter 10: g / alpha of the operating point (sigma_2 / sigma_1)
+EMERGENT_ALPHA: float = 0.015  # chapter 10: the operating point, among the scan's best cells (own-load gain)
+EMERGENT_NEIGHBOUR_RATIO: float = 1.0 / 3.0  # chapter 10: g / alpha of the operating point (neighbour over own gain)
 EMERGENT_SWING_S: float = 0.2  # Wilson 1966: the swing time stays nearly constant as insects speed up
 
 PRESETS: tuple[str, ...] = ("thesis", "corrected", "selforg", "emergent")

@@ -34,6 +34,7 @@ from medaextra.data.footloops import LOOP_SAMPLES
 from medaextra.data.reference import THESIS_TABLE_4_4
 from medaextra.validation import (
     check_finite,
+    check_in_range,
     check_int,
     check_non_negative,
     check_positive,
@@ -77,11 +78,13 @@ class RBFParams:
     def __post_init__(self) -> None:
         owner = "RBFParams"
         check_int(owner, "n_kernels", self.n_kernels, 2, 1000)
-        for name in ("sigma", "eta", "tolerance"):
-            check_positive(owner, name, getattr(self, name))
-        check_finite(owner, "initial_weight", self.initial_weight)
+        # CPG outputs lie in [-1, 1]: a kernel wider than 10 is flat, a delta-rule rate above 1 overshoots,
+        # a tolerance above 1 (rad, or a 0/1 label) stops before learning
+        for name, high in (("sigma", 10.0), ("eta", 1.0), ("tolerance", 1.0)):
+            check_in_range(owner, name, getattr(self, name), 0.0, high, low_open=True)
+        check_in_range(owner, "initial_weight", self.initial_weight, -100.0, 100.0)  # trained weights stay below 100
         check_int(owner, "max_epochs", self.max_epochs, 1, 1_000_000)
-        check_non_negative(owner, "ridge", self.ridge)
+        check_in_range(owner, "ridge", self.ridge, 0.0, 1.0)  # kernel sums are O(1): a ridge of 1 already flattens the fit
 
     @property
     def denominator(self) -> float:

@@ -195,8 +195,9 @@ def load_trackers(folder: Path | str | None = None,
     Raises
     ------
     TraceError
-        Missing files, bad files (see :func:`read_tracker_file`), a bad mapping, or two views of
-        one leg with different numbers of frames (both files named).
+        Missing files, bad files (see :func:`read_tracker_file`), a bad mapping, a mapping that names
+        one file twice (by two names of it), two files with identical traces (a copy: both named),
+        or two views of one leg with different numbers of frames (both files named).
     """
     check_positive("load_trackers", "fps", fps)
     if mapping is not None and (not isinstance(mapping, dict) or not mapping):
@@ -232,13 +233,35 @@ def load_trackers(folder: Path | str | None = None,
     missing = [name for name in mapping if not (folder / name).is_file()]
     if missing:
         raise TraceError(f"{folder}: missing tracker file(s) {', '.join(missing)}")
+    same = {}
+    for name in mapping:  # two names of one file (a link, "./", "a/../"): one recording used twice
+        real = (folder / name).resolve()
+        if real in same:
+            raise TraceError(f"mapping: {same[real]!r} and {name!r} are the same file ({real}); every leg and view "
+                             "needs its own tracker file")
+        same[real] = name
     traces = {(leg, view): read_tracker_file(folder / name, leg, view) for name, (leg, view) in mapping.items()}
+    _check_distinct(traces)
     for leg in {leg for leg, _ in traces}:
         a, b = traces[(leg, "lateral")], traces[(leg, "dorsal")]
         if a.n_frames != b.n_frames:
             raise TraceError(f"{leg}: {a.path.name} has {a.n_frames} frames but {b.path.name} has "
                              f"{b.n_frames}; the two views of one leg must be frame-synchronous")
     return TrackerSet(traces=traces, folder=folder, source=source, fps=fps)
+
+
+def _check_distinct(traces: dict[tuple[str, str], Trace]) -> None:
+    """Raise when two traces hold the same coordinates, frame for frame: two cameras or two legs never
+    track identical pixels, so one of the files is a copy of the other (the legs would be identical)."""
+    seen: dict[bytes, Trace] = {}
+    for trace in traces.values():
+        key = np.stack([trace.x, trace.y]).tobytes()
+        if key in seen:
+            first = seen[key]
+            raise TraceError(f"{first.path} ({first.leg} {first.view}) and {trace.path} ({trace.leg} {trace.view}) "
+                             "hold identical traces: one is a copy of the other; every leg and view needs its own "
+                             "recording")
+        seen[key] = trace
 
 
 SYNTHETIC_MARK = "# SYNTHETIC Kiel-format foot traces"

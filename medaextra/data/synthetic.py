@@ -249,6 +249,15 @@ def write_synthetic_set(folder: Path | str = SYNTHETIC_DIR, seed: int = DEFAULT_
     return {name: hashlib.sha256(data).hexdigest() for name, data in files.items()}
 
 
+def shipped_differences(seed: int = DEFAULT_SEED) -> list[str]:
+    """Names of the shipped stand-in's files (``data/kiel/synthetic``) that :func:`regenerate_shipped`
+    with ``seed`` would change or add; empty when it would rewrite them byte for byte."""
+    files = synthetic_files(seed=seed)
+    files["README.md"] = readme_text(seed).encode("ascii")
+    return [name for name, data in sorted(files.items())
+            if not (SYNTHETIC_DIR / name).is_file() or (SYNTHETIC_DIR / name).read_bytes() != data]
+
+
 def regenerate_shipped(seed: int = DEFAULT_SEED) -> list[dict[str, str]]:
     """Rewrite ``data/kiel/synthetic`` and its manifest rows; return those rows."""
     hashes = write_synthetic_set(SYNTHETIC_DIR, seed, overwrite=True)  # the shipped stand-in itself

@@ -16,6 +16,7 @@ import numpy as np
 
 from medaextra.analysis.gait import circular_mean, largest_cluster
 from medaextra.cache import json_ready
+from medaextra.experiments.record_schema import check_record
 
 Events = Literal["commanded", "measured"]
 PREFIX: dict[str, str] = {"commanded": "", "measured": "contact_"}
@@ -147,7 +148,18 @@ class SeedResult:
         return json_ready(out)
 
     @classmethod
-    def from_json(cls, d: dict) -> SeedResult:
+    def from_json(cls, d: dict, seed: int | None = None, complete: bool = False) -> SeedResult:
+        """The result of a flat record (:meth:`to_json`), checked against its schema first.
+
+        Raises
+        ------
+        ValueError
+            A value of the wrong type or outside its physical range, a record without its seed, or
+            (``seed`` given) one of another seed; with ``complete``, a record that lacks a key a run
+            always writes (:func:`medaextra.experiments.record_schema.check_record`). The result cache
+            treats such an entry as absent.
+        """
+        check_record(d, seed=seed, complete=complete)
         views = {}
         for events in ("commanded", "measured"):
             pre = PREFIX[events]

@@ -35,6 +35,7 @@ from medaextra.control.presets import PRESETS, SELFORG_ALPHA, preset, with_overr
 from medaextra.control.cpg import MIN_OSCILLATING_MI
 from medaextra.control.networks import network_for
 from medaextra.control.premotor import PremotorNetwork
+from medaextra.experiments.cluster import connect_scheduler
 from medaextra.experiments.results import SeedResult, SelforgResult
 from medaextra.experiments.walk import SIM_PRESETS, Perturbation, summary, walk
 from medaextra.sim.physics import Actuation, SimParams
@@ -322,9 +323,16 @@ def run_seeds(params: SelforgParams, seeds, jobs: int = 1, scheduler: str | None
         raise invalid("run_seeds", "seeds", seeds, f"1 to {MAX_SEEDS} integers >= 0")
     cache = ResultCache(cache_dir) if cache_dir is not None else None
     cell = canonical_params(params)
-    found = {s: cache.get(CACHE_NAMESPACE, {"params": cell, "seed": s}) for s in seeds} if cache else {}
+
+    def schema(seed):  # an entry is a result of this seed that fits SeedResult's schema, or absent
+        return lambda record: SeedResult.from_json(record, seed=seed, complete=True)
+
+    found = ({s: cache.get(CACHE_NAMESPACE, {"params": cell, "seed": s}, validate=schema(s)) for s in seeds}
+             if cache else {})
     todo = [s for s in seeds if found.get(s) is None]
-    fresh = dict(zip(todo, _compute(params, todo, jobs, scheduler, timeout_s))) if todo else {}
+    if cache and todo:
+        cache.check_writable()  # before the work: a cache that cannot keep the results is an error now
+    fresh = dict(zip(todo, _compute(params, todo, jobs, scheduler, timeout_s, cache is not None))) if todo else {}
     for s, (fingerprint, result) in fresh.items():
         if cache and fingerprint == cache.fingerprint:
             cache.put(CACHE_NAMESPACE, {"params": cell, "seed": s}, result)
@@ -332,7 +340,7 @@ def run_seeds(params: SelforgParams, seeds, jobs: int = 1, scheduler: str | None
             warnings.warn(f"seed {s} ran on other code than this process (the package changed during the run): "
                           "its result is not cached", CacheWarning, stacklevel=2)
     out = [found[s] if found.get(s) is not None else fresh[s][1] for s in seeds]
-    return SelforgResult(params=params, seeds=[SeedResult.from_json(d) for d in out])
+    return SelforgResult(params=params, seeds=[SeedResult.from_json(d, seed=s) for s, d in zip(seeds, out)])
 
 
 def canonical_params(params: SelforgParams) -> dict:
@@ -340,20 +348,23 @@ def canonical_params(params: SelforgParams) -> dict:
     return json_ready(asdict(params))
 
 
-def _fingerprinted(params: SelforgParams, seed: int) -> tuple[str | None, dict]:
+def _fingerprinted(params: SelforgParams, seed: int, fingerprinted: bool = True) -> tuple[str | None, dict]:
     """:func:`run_seed` in whatever process runs it, with that process's code fingerprint (None when
-    its sources changed after it started)."""
-    try:
-        fingerprint = code_fingerprint()
-    except CacheError:
-        fingerprint = None
+    its sources changed after it started, or when no cache asks for it)."""
+    fingerprint = None
+    if fingerprinted:
+        try:
+            fingerprint = code_fingerprint()
+        except CacheError:
+            pass
     return fingerprint, run_seed(params, seed).to_json()
 
 
-def _compute(params: SelforgParams, seeds: list[int], jobs: int, scheduler: str | None, timeout_s: float) -> list:
+def _compute(params: SelforgParams, seeds: list[int], jobs: int, scheduler: str | None, timeout_s: float,
+             fingerprinted: bool = True) -> list:
     from functools import partial
 
-    fn = partial(_fingerprinted, params)
+    fn = partial(_fingerprinted, params, fingerprinted=fingerprinted)
     if scheduler is None:
         return run_parallel(fn, seeds, jobs)
     try:
@@ -365,11 +376,5 @@ def _compute(params: SelforgParams, seeds: list[int], jobs: int, scheduler: str 
         with LocalCluster(n_workers=max(1, capped_jobs(jobs)[0]), threads_per_worker=1, processes=True,
                           dashboard_address=None) as cluster, Client(cluster) as client:
             return client.gather(client.map(fn, seeds, pure=False))
-    try:
-        client = Client(scheduler, timeout=f"{timeout_s}s")
-    except (OSError, TimeoutError) as exc:
-        raise invalid("run_seeds", "scheduler", scheduler,
-                      f"the address of a running Dask scheduler (none answered within {timeout_s:g} s: "
-                      f"{type(exc).__name__})") from None
-    with client:
+    with connect_scheduler(scheduler, timeout_s, owner="run_seeds") as client:
         return client.gather(client.map(fn, seeds, pure=False))

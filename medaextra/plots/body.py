@@ -44,8 +44,8 @@ def plot_robot_top_view(geometry: RobotGeometry | None = None) -> Figure:
     """Top view of the robot with every joint at 0 rad (legs straight out sideways)."""
     geometry = geometry or RobotGeometry()
     fig, ax = plt.subplots(figsize=(6.5, 5), constrained_layout=True)
-    r = geometry.body_diameter_m / 2 * 1e3
-    for seg in geometry.body:
+    r = geometry.body_radius_m * 1e3
+    for seg in geometry.body_cylinders:
         x0 = (seg.centre_x_m - seg.length_m / 2) * 1e3
         ax.add_patch(Rectangle((x0, -r), seg.length_m * 1e3, 2 * r, facecolor="0.85", edgecolor="0.3"))
         ax.text(seg.centre_x_m * 1e3, r + 6, seg.name.replace("_", " "), ha="center", fontsize=7, rotation=90,

@@ -1,11 +1,16 @@
 """Videos of the robot walking: side-tracking pictures (:class:`medaextra.sim.render.Frames`) beside a
 live gait diagram of the measured foot contacts, encoded with imageio-ffmpeg (its wheel ships the
 encoder), deterministically (one encoder thread).
+
+:func:`record` streams: each picture is composed and handed to the encoder as it is taken, so a video
+of any length needs the memory of one picture (and 14 bytes per tick of contact history).
 """
 
 from __future__ import annotations
 
 import base64
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from functools import lru_cache
 from pathlib import Path
 
@@ -81,32 +86,90 @@ def compose(frames: list[np.ndarray], times: list[float], t: np.ndarray, contact
     return out
 
 
-def encode(frames: list[np.ndarray], path: Path | str, fps: float, overwrite: bool = True) -> Path:
-    """Write ``frames`` (each (height, width, 3) uint8, all alike) as a video at ``fps`` frames per
-    second: H.264 in ``.mp4`` or VP9 in ``.webm``, by the suffix. Atomic: on any error the target is
-    untouched."""
+@contextmanager
+def video_writer(path: Path | str, fps: float, overwrite: bool = True) -> Iterator[Callable[[np.ndarray], None]]:
+    """A streaming encoder: yields ``send(picture)``; each (height, width, 3) uint8 picture (all alike)
+    goes to ffmpeg at once, H.264 in ``.mp4`` or VP9 in ``.webm`` by the suffix, at ``fps`` frames per
+    second. Atomic: the file appears when the block ends with at least one picture; on any error (or
+    none sent) the target is untouched."""
     import imageio_ffmpeg
 
     path = Path(path)
     if path.suffix.lower() not in CODECS:
         raise invalid("encode", "path", str(path), f"a file ending in {' or '.join(CODECS)}")
+    codec, container, options = CODECS[path.suffix.lower()]
+    state: dict = {"writer": None, "shape": None}
+    with atomic_target(path, overwrite) as tmp:
+        def send(picture: np.ndarray) -> None:
+            if state["writer"] is None:
+                if picture.ndim != 3 or picture.shape[2] != 3 or picture.dtype != np.uint8:
+                    raise invalid("encode", "frames", picture.shape, "pictures of shape (height, width, 3), uint8")
+                h, w = picture.shape[:2]
+                writer = imageio_ffmpeg.write_frames(str(tmp), (w, h), fps=fps, codec=codec, pix_fmt_out="yuv420p",
+                                                     macro_block_size=1, ffmpeg_log_level="error",
+                                                     output_params=["-f", container, "-threads", "1", *options])
+                writer.send(None)
+                state["writer"], state["shape"] = writer, picture.shape
+            elif picture.shape != state["shape"] or picture.dtype != np.uint8:
+                h, w = state["shape"][:2]
+                raise invalid("encode", "frames", "mixed", f"pictures of one shape ({h}, {w}, 3), uint8")
+            state["writer"].send(np.ascontiguousarray(picture))
+
+        try:
+            yield send
+            if state["writer"] is None:
+                raise invalid("encode", "frames", 0, "at least one picture")
+        finally:
+            if state["writer"] is not None:
+                state["writer"].close()
+
+
+def encode(frames: list[np.ndarray], path: Path | str, fps: float, overwrite: bool = True) -> Path:
+    """Write ``frames`` (each (height, width, 3) uint8, all alike) as a video at ``fps`` frames per
+    second (:func:`video_writer`). Atomic: on any error the target is untouched."""
     if not frames:
         raise invalid("encode", "frames", 0, "at least one picture")
     h, w = frames[0].shape[:2]
     if any(f.shape != frames[0].shape or f.dtype != np.uint8 for f in frames):
         raise invalid("encode", "frames", "mixed", f"pictures of one shape ({h}, {w}, 3), uint8")
-    codec, container, options = CODECS[path.suffix.lower()]
-    with atomic_target(path, overwrite) as tmp:
-        writer = imageio_ffmpeg.write_frames(str(tmp), (w, h), fps=fps, codec=codec, pix_fmt_out="yuv420p",
-                                             macro_block_size=1, ffmpeg_log_level="error",
-                                             output_params=["-f", container, "-threads", "1", *options])
-        writer.send(None)
-        try:
-            for f in frames:
-                writer.send(np.ascontiguousarray(f))
-        finally:
-            writer.close()
-    return path
+    with video_writer(path, fps, overwrite) as send:
+        for f in frames:
+            send(f)
+    return Path(path)
+
+
+class GaitVideo:
+    """A rollout hook streaming a video: the :class:`~medaextra.sim.render.Frames` pictures, each beside
+    the live gait diagram of the contacts so far, sent to ``send`` as they are taken.
+
+    ``contact_of(sim, policy, obs)`` gives one tick's contacts (6,) (the policy is the one seen in
+    ``before``); the history kept is 14 bytes per tick.
+    """
+
+    def __init__(self, dt: float, send, contact_of, fps: float = 20.0, windows=((0.0, float("inf")),),
+                 width: int = 384, height: int = 224, title: str = ""):
+        self.frames = Frames(dt, fps=fps, windows=windows, width=width, height=height, sink=self._picture)
+        self.send, self.contact_of, self.title = send, contact_of, title
+        self.t = np.empty(1024)
+        self.contact = np.empty((1024, 6), bool)
+        self.n = 0
+        self.policy = None
+
+    def before(self, k, t, sim, policy) -> None:
+        self.policy = policy
+
+    def after(self, k, t, sim, obs) -> None:
+        if self.n == len(self.t):
+            self.t = np.concatenate([self.t, np.empty_like(self.t)])
+            self.contact = np.concatenate([self.contact, np.empty_like(self.contact)])
+        self.t[self.n] = t
+        self.contact[self.n] = np.asarray(self.contact_of(sim, self.policy, obs), float) > 0.5
+        self.n += 1
+        self.frames.after(k, t, sim, obs)
+
+    def _picture(self, picture: np.ndarray, now: float) -> None:
+        panel = gait_panel(self.t[:self.n], self.contact[:self.n], now, picture.shape[0], title=self.title)
+        self.send(np.concatenate([picture, panel], axis=1))
 
 
 def video_html(path: Path | str, width: int | None = None) -> str:
@@ -126,10 +189,11 @@ def record(params, path: Path | str, seconds: float, seed: int = 0, sim=None, wi
     side-tracking pictures beside the live gait diagram of the controller's measured contacts. Returns
     the trace and the path."""
     sp = sim or SimParams()
-    hook = Frames(sp.control_dt_s, fps=fps, windows=windows, width=width, height=height)
-    trace = walk(params, seconds=seconds, seed=seed, sim=sp, hooks=(hook,), progress=progress, **walk_kwargs)
-    frames = compose(hook.frames, hook.times, trace.t, trace["contact"], title=title)
-    return trace, encode(frames, path, fps, overwrite=overwrite)
+    with video_writer(path, fps, overwrite) as send:
+        hook = GaitVideo(sp.control_dt_s, send, lambda sim, policy, obs: policy.signals()["contact"], fps=fps,
+                         windows=windows, width=width, height=height, title=title)
+        trace = walk(params, seconds=seconds, seed=seed, sim=sp, hooks=(hook,), progress=progress, **walk_kwargs)
+    return trace, Path(path)
 
 
 def record_open_loop(traj, period_s: float, path: Path | str, seconds: float, sim=None, fps: float = 20.0,
@@ -137,7 +201,8 @@ def record_open_loop(traj, period_s: float, path: Path | str, seconds: float, si
     """The same for an imposed open-loop gait (:func:`medaextra.experiments.walk.open_loop_walk`), its
     gait diagram from the raw foot contacts."""
     sp = sim or SimParams()
-    hook = Frames(sp.control_dt_s, fps=fps, width=width, height=height)
-    trace = open_loop_walk(traj, period_s, seconds, params=sp, hooks=(hook,), **kwargs)
-    frames = compose(hook.frames, hook.times, trace.t, trace.contact, title=title)
-    return trace, encode(frames, path, fps, overwrite=overwrite)
+    with video_writer(path, fps, overwrite) as send:
+        hook = GaitVideo(sp.control_dt_s, send, lambda sim, policy, obs: obs.foot_force > sim.contact_threshold_n,
+                         fps=fps, width=width, height=height, title=title)
+        trace = open_loop_walk(traj, period_s, seconds, params=sp, hooks=(hook,), **kwargs)
+    return trace, Path(path)

@@ -37,9 +37,12 @@ class Actuation:
     damper_reference: str = "feedforward"  # tracks the targets' own velocity (chapter 9 compares "zero")
 
     def __post_init__(self) -> None:
-        for name in ("max_torque_nm", "max_velocity_rad_s", "position_rate_per_s", "spring_nm_per_rad",
-                     "damper_nm"):
-            check_positive("Actuation", name, getattr(self, name))
+        for name, high in (("max_torque_nm", 1000.0),  # N m; the servos give 30
+                           ("max_velocity_rad_s", 100.0),  # rad/s; the servos give 8.7 (500 deg/s)
+                           ("position_rate_per_s", 1e4),  # 1/s; above 1/dt the servo overshoots every step
+                           ("spring_nm_per_rad", 1e5),  # N m/rad; 200 by default, 1e5 is a rigid joint
+                           ("damper_nm", 1000.0)):  # N m; 2 by default
+            check_in_range("Actuation", name, getattr(self, name), 0.0, high, low_open=True)
         check_choice("Actuation", "mode", self.mode, ("position", "spring"))
         check_choice("Actuation", "damper_reference", self.damper_reference, ("feedforward", "zero"))
 
@@ -111,8 +114,9 @@ class SimParams:
         if not isinstance(self.masses, MassModel):
             check_choice(owner, "masses", self.masses, tuple(MASS_MODELS))
         check_in_range(owner, "held_height_m", self.held_height_m, 0.05, 10.0)
-        for name in ("foot_friction", "contact_threshold_fraction"):
-            check_positive(owner, name, getattr(self, name))
+        check_in_range(owner, "foot_friction", self.foot_friction, 0.0, 10.0, low_open=True)  # rubber on concrete ~1
+        # of the robot's weight; a threshold above the whole weight never sees a contact
+        check_in_range(owner, "contact_threshold_fraction", self.contact_threshold_fraction, 0.0, 1.0, low_open=True)
         check_in_range(owner, "foot_stiffness_n_m", self.foot_stiffness_n_m, 0.0, 1e9)
         check_in_range(owner, "foot_damping_n_s_m", self.foot_damping_n_s_m, 0.0, 1e7)
         if (self.foot_stiffness_n_m > 0) != (self.foot_damping_n_s_m > 0):

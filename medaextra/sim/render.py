@@ -77,35 +77,62 @@ VIDEO_VIEW: dict = {"yaw_deg": 0.0, "pitch_deg": -12.0, "distance": 0.95}
 """The side-tracking camera of :class:`Frames`: from the robot's right side, following the body and its heading."""
 
 
+def frame_rates(dt: float) -> tuple[float, ...]:
+    """The whole-number frame rates (per simulated second) that take a picture every whole number of
+    control ticks of ``dt`` s: the divisors of ``1 / dt`` (at 10 ms: 1, 2, 4, 5, 10, 20, 25, 50, 100)."""
+    rate = 1.0 / dt
+    n = int(round(rate))
+    if abs(rate - n) > 1e-9 * rate:
+        return ()
+    return tuple(float(f) for f in range(1, n + 1) if n % f == 0)
+
+
+def ticks_per_frame(dt: float, fps: float) -> int:
+    """Control ticks between pictures at ``fps``; an error unless ``fps`` divides the control rate (a
+    rate between two whole tick counts would give a video of the wrong length)."""
+    every = 1.0 / (fps * dt) if fps > 0 else float("inf")
+    n = int(round(every)) if np.isfinite(every) else 0
+    if not fps > 0 or n < 1 or abs(every - n) > 1e-6 * every:
+        raise invalid("Frames", "fps", fps, f"a divisor of the {1.0 / dt:g} Hz control rate (one picture every whole "
+                                            f"number of ticks), e.g. {', '.join(f'{r:g}' for r in frame_rates(dt))}")
+    return n
+
+
 class Frames:
     """A hook taking a side-tracking picture (:data:`VIDEO_VIEW`, turned with the body's heading) every ``1 / fps`` s of simulated time
-    inside the ``windows`` (pairs of start and end times, s); ``frames`` (list of (height, width, 3)
-    uint8) and ``times`` (s) collect them.
+    inside the ``windows`` (pairs of start and end times, s). Without a ``sink``, ``frames`` (list of
+    (height, width, 3) uint8) and ``times`` (s) collect them; with one, each picture is handed to
+    ``sink(picture, t)`` as it is taken and nothing is kept (a long video needs no memory).
 
     Parameters
     ----------
     dt : float
         Control tick, s.
     fps : float
-        Pictures per simulated second (a video played at this rate runs in real time).
+        Pictures per simulated second (a video played at this rate runs in real time); a divisor of
+        the control rate ``1 / dt`` (:func:`frame_rates`), so the video lasts as long as the walk.
     windows : sequence of (float, float)
         Where to take pictures, s (default: the whole run).
     width, height : int
         Picture size, pixels (multiples of 16 encode without resizing).
+    sink : callable (picture, t), optional
+        Receives each picture instead of :attr:`frames` (a video encoder, :mod:`medaextra.plots.video`).
     """
 
     def __init__(self, dt: float, fps: float = 20.0, windows=((0.0, float("inf")),), width: int = 384,
-                 height: int = 224):
+                 height: int = 224, sink=None):
         if not 0 < fps <= 1.0 / dt:
             raise invalid("Frames", "fps", fps, f"in (0, {1.0 / dt:g}] (one picture per tick at most)")
         for name, v in (("width", width), ("height", height)):
             if not isinstance(v, int) or not 16 <= v <= 4096:
                 raise invalid("Frames", name, v, "an integer number of pixels in [16, 4096]")
-        self.every = max(1, int(round(1.0 / (fps * dt))))
+        self.every = ticks_per_frame(dt, fps)
         self.windows = tuple((float(a), float(b)) for a, b in windows)
         self.width, self.height = width, height
+        self.sink = sink
         self.frames: list[np.ndarray] = []
         self.times: list[float] = []
+        self.count = 0
 
     def before(self, k, t, sim, policy) -> None:
         pass
@@ -116,5 +143,10 @@ class Frames:
             r = quat_to_matrix(quat)
             heading = float(np.degrees(np.arctan2(r[1, 0], r[0, 0])))  # the camera turns with the body
             view = {**VIDEO_VIEW, "yaw_deg": VIDEO_VIEW["yaw_deg"] + heading}
-            self.frames.append(snapshot(sim, width=self.width, height=self.height, **view))
-            self.times.append(float(t))
+            picture = snapshot(sim, width=self.width, height=self.height, **view)
+            self.count += 1
+            if self.sink is not None:
+                self.sink(picture, float(t))
+            else:
+                self.frames.append(picture)
+                self.times.append(float(t))

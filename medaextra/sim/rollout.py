@@ -145,7 +145,7 @@ def run(sim: Simulator, policy: Policy, ticks: int, record: tuple[str, ...] = OB
     return Trace(t=np.arange(1, m + 1) * dt, dt=dt, start=first, signals={k: v[:m] for k, v in signals.items()},
                  failure=obs.failure if m else None, mass_kg=sim.masses.total_kg,
                  gravity_m_s2=sim.params.gravity_m_s2, contact_threshold_n=sim.contact_threshold_n, label=label,
-                 snapshots=images, **arrays)
+                 snapshots=images, body_length_m=sim.geometry.reference_body_length_m, **arrays)
 
 
 def _store(arrays: dict, row: dict, i: int, n: int) -> None:

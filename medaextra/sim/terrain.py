@@ -44,7 +44,7 @@ class Terrain:
 
     def __post_init__(self) -> None:
         owner = type(self).__name__
-        check_positive(owner, "friction", self.friction)
+        check_in_range(owner, "friction", self.friction, 0.0, 10.0, low_open=True)  # rubber on concrete ~1
         check_in_range(owner, "restitution", self.restitution, 0.0, 1.0)
 
     def build(self, call: Callable, pb) -> tuple[int, ...]:

@@ -22,6 +22,55 @@ FALL_TILT_DEG: float = 60.0
 OBSERVED: tuple[str, ...] = ("q", "qd", "tau", "foot_force", "feet", "base_pos", "rpy")
 """Observation quantities a rollout can record (``feet``: foot centres in the body frame)."""
 
+OUTPUT_SCHEMA_VERSION: int = 2  # design choice: 1 was the unversioned layout before the rollout/trace move
+"""Version of the command line's documented outputs (the walk CSV, ``walk --json``, ``selforg --json``;
+README "Output schema"). Raised whenever a column or key is renamed, removed or changes its meaning."""
+
+WALK_CSV_SCHEMA: tuple[tuple[str, str, str], ...] = (
+    ("t", "s", "time at the end of the control tick, from the rollout's start"),
+    ("base_x", "m", "body-frame origin, world x"),
+    ("base_y", "m", "body-frame origin, world y"),
+    ("base_z", "m", "body-frame origin, world z (height)"),
+    ("roll", "rad", "body roll"),
+    ("pitch", "rad", "body pitch"),
+    ("yaw", "rad", "body yaw (heading)"),
+    ("foot_force_<LEG>", "N", "normal force of the ground on the foot (raw, noise-free)"),
+    ("foot_contact_<LEG>", "0/1", "raw contact: foot_force above the contact threshold"),
+    ("cpg1_<LEG>", "1", "CPG output o1"),
+    ("cpg2_<LEG>", "1", "CPG output o2"),
+    ("network_targets1_<LEG>", "rad", "premotor network's TC target (before the joint limits)"),
+    ("network_targets2_<LEG>", "rad", "premotor network's CTr target"),
+    ("network_targets3_<LEG>", "rad", "premotor network's FTi target"),
+    ("force_bar_<LEG>", "N", "the controller's noisy, moving-averaged foot force F_bar"),
+    ("contact_<LEG>", "0/1", "the controller's measured contact (F_bar above its threshold)"),
+    ("predicted_<LEG>", "0/1", "the forward model's predicted contact G"),
+    ("error_<LEG>", "1", "prediction error |G - contact|"),
+    ("k_fast_<LEG>", "1", "dual-rate learner, fast state"),
+    ("k_slow_<LEG>", "1", "dual-rate learner, slow state"),
+    ("alpha_<LEG>", "1", "feedback strength alpha"),
+    ("fp_<LEG>", "1", "the premotor network's fourth output FP (the forward model's input)"),
+    ("force_<LEG>", "N", "DEPRECATED alias of foot_force_<LEG> (schema 1 name; removed in schema 3)"),
+    ("o1_<LEG>", "1", "DEPRECATED alias of cpg1_<LEG> (schema 1 name; removed in schema 3)"),
+    ("o2_<LEG>", "1", "DEPRECATED alias of cpg2_<LEG> (schema 1 name; removed in schema 3)"),
+)
+"""The walk CSV (``medaextra walk --csv``), column by column in file order: (name, unit, meaning);
+``<LEG>`` stands for the six legs in LEGS order, one column each. The README's table is this one."""
+
+LEGACY_CSV_ALIASES: dict[str, str] = {"force": "foot_force", "o1": "cpg1", "o2": "cpg2"}
+"""Schema-1 per-leg column prefixes -> their schema-2 names; :meth:`Trace.to_csv` also writes the old
+names (after all others, same values) for one schema version."""
+
+
+def schema_columns(schema=WALK_CSV_SCHEMA, legacy: bool = True) -> list[str]:
+    """The column names of a CSV schema in file order (``<LEG>`` expanded over LEGS); without
+    ``legacy`` the deprecated aliases are left out."""
+    out = []
+    for name, _, meaning in schema:
+        if not legacy and meaning.startswith("DEPRECATED"):
+            continue
+        out.extend([name.replace("<LEG>", leg) for leg in LEGS] if "<LEG>" in name else [name])
+    return out
+
 
 @dataclass(frozen=True)
 class Start:
@@ -61,6 +110,9 @@ class Trace:
     label : str
     snapshots : dict of float -> array (h, w, 3) uint8
         Pictures taken during the rollout, by time.
+    body_length_m : float
+        The body length of speeds in BL/s (the simulated robot's
+        :attr:`~medaextra.body.robot.RobotGeometry.reference_body_length_m`).
     """
 
     t: np.ndarray
@@ -81,6 +133,7 @@ class Trace:
     contact_threshold_n: float = 0.0
     label: str = ""
     snapshots: dict = field(default_factory=dict)
+    body_length_m: float = BODY_LENGTH_M
 
     def __getitem__(self, name: str) -> np.ndarray:
         """A policy signal by name (``trace["alpha"]``)."""
@@ -145,8 +198,9 @@ class Trace:
 
     @property
     def speed_bl_s(self) -> float:
-        """Forward speed in body lengths (:data:`medaextra.body.robot.BODY_LENGTH_M`) per second."""
-        return self.forward_speed_m_s / BODY_LENGTH_M
+        """Forward speed in body lengths (:attr:`body_length_m`, :data:`medaextra.body.robot.BODY_LENGTH_M` at
+        the default 5x) per second."""
+        return self.forward_speed_m_s / self.body_length_m
 
     @property
     def heading_change_deg(self) -> float:
@@ -230,10 +284,19 @@ class Trace:
                 cols[f"{name}_{leg}"] = v[:, i]
         return pd.DataFrame(cols)
 
-    def to_csv(self, path, overwrite: bool = True) -> None:
-        """Write :meth:`to_frame` atomically (an existing file only with ``overwrite``)."""
+    def to_csv(self, path, overwrite: bool = True, legacy_columns: bool = True) -> None:
+        """Write :meth:`to_frame` atomically (an existing file only with ``overwrite``).
+
+        With ``legacy_columns`` the schema-1 names (:data:`LEGACY_CSV_ALIASES`: ``force_<LEG>``,
+        ``o1_<LEG>``, ``o2_<LEG>``) follow all other columns as deprecated copies, so a reader that
+        selects columns by their old names keeps working for one schema version."""
+        frame = self.to_frame()
+        if legacy_columns:
+            aliases = {f"{old}_{leg}": frame[f"{new}_{leg}"] for old, new in LEGACY_CSV_ALIASES.items()
+                       for leg in LEGS if f"{new}_{leg}" in frame}
+            frame = pd.concat([frame, pd.DataFrame(aliases)], axis=1)
         with atomic_target(path, overwrite) as tmp:
-            self.to_frame().to_csv(tmp, index=False)
+            frame.to_csv(tmp, index=False)
 
 
 def touchdowns(contact: np.ndarray) -> np.ndarray:

@@ -204,7 +204,7 @@ class Simulator:
         (the body level, its frame's origin above the world origin)."""
         feet = forward(pose, self.geometry)
         depth = float(np.max(self.terrain.height_at(feet[:, 0], feet[:, 1]) - feet[:, 2]))
-        return depth + self.geometry.foot_diameter_m / 2 + self.params.release_clearance_m
+        return depth + self.geometry.foot_radius_m + self.params.release_clearance_m
 
     def reset(self, pose: np.ndarray | None = None) -> Observation:
         """Put the robot back at t = 0 in ``pose`` (default: the constructor's), at rest."""

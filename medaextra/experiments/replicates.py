@@ -1,0 +1,134 @@
+"""One controller on many seeds: what each walk shows, one row per seed (chapters 07 and 08).
+
+Chapters 07 and 08 reproduce single thesis runs as figures; what their prose concludes from them is
+checked here over seeds, because one chaotic walk is not the same walk on another CPU. Each seed's row
+(:func:`seed_row`) is cached under the controller, the length, the seed and the code
+(:class:`medaextra.cache.ResultCache`), and the seeds run on worker processes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+from functools import partial
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from medaextra.analysis.gait import cpg_cycles, phase_coherence
+from medaextra.cache import CacheError, CacheWarning, ResultCache, code_fingerprint, json_ready
+from medaextra.control.controller import ControllerParams
+from medaextra.control.cpg import period
+from medaextra.experiments.walk import walk
+from medaextra.legs import LEGS
+from medaextra.sim.trace import Trace, touchdowns
+from medaextra.validation import check_instance, check_int, invalid
+from medaextra.workers import run_parallel
+
+CACHE_NAMESPACE = "replicates.seed_row"
+MAX_SEEDS: int = 200
+LATE_S: float = 10.0
+"""The late window of a walk (its last seconds) for the error and the α that a run ends with."""
+SEGMENTS: dict[str, tuple[int, int]] = {"fore": (0, 3), "mid": (1, 4), "hind": (2, 5)}
+"""Each leg pair's indices in LEGS order (right, left)."""
+
+
+def _nanmean(values) -> float:
+    """Mean of the finite values (NaN, without a warning, for none)."""
+    a = np.asarray(values, float)
+    a = a[np.isfinite(a)]
+    return float(a.mean()) if a.size else float("nan")
+
+
+def seed_row(trace: Trace, params: ControllerParams) -> dict:
+    """What one walk shows, as flat numbers (after the feedback onset ``params.learning_start_s``).
+
+    Keys: the trace's :meth:`~medaextra.sim.trace.Trace.metrics` (``distance_m``, ``speed_bl_s``,
+    ``heading_change_deg``, ``fell``, ...), ``heading_rate_deg_s`` (|heading change| per second after
+    the onset), ``touchdowns_per_cycle`` (measured contact's touch-downs per leg and CPG cycle),
+    ``contact_fraction``, ``agreement`` (share of ticks where measured contact equals the commanded
+    stance, FP > 0.5), ``coherence_min`` / ``coherence_max`` (of each leg's CPG phase against RF's over
+    the last third, :func:`medaextra.analysis.gait.phase_coherence`), ``period_s`` and ``jitter_s``
+    (mean CPG period and cycle-to-cycle standard deviation after 5 s, mean over legs), ``period_<seg>_s``
+    per leg pair, ``alpha_<LEG>`` (mean α over the last :data:`LATE_S` s, after the onset), ``alpha_<seg>``
+    (its pair mean), ``error_late`` (mean prediction error over the same window) and
+    ``fore_fti_min_deg`` (the lowest RF FTi target after 1 s).
+    """
+    onset = params.learning_start_s
+    after = trace.t > onset
+    seconds = float(trace.t[-1])
+    cycle_s = period(params.mi) * trace.dt
+    n_cycles = max(seconds - onset, trace.dt) / cycle_s
+    contact = trace["contact"]
+    row = {k: v for k, v in trace.metrics().items() if k != "cost_of_transport"}
+    row["heading_rate_deg_s"] = abs(row["heading_change_deg"]) / max(seconds - onset, trace.dt)
+    row["touchdowns_per_cycle"] = float(touchdowns(contact[after]).mean() / n_cycles)
+    row["contact_fraction"] = float(contact[after].mean())
+    row["agreement"] = float((contact[after] == (trace["fp"][after] > 0.5)).mean())
+    coherence = phase_coherence(trace["cpg"], trace.t, 2 * seconds / 3, seconds + trace.dt)[0][1:]
+    row["coherence_min"], row["coherence_max"] = float(coherence.min()), float(coherence.max())
+    cycles = cpg_cycles(trace["cpg"], trace.t, trace.dt, after_s=5.0)
+    row["period_s"], row["jitter_s"] = _nanmean(cycles[:, 0]), _nanmean(cycles[:, 1])
+    late = trace.t > max(seconds - LATE_S, onset)  # the last LATE_S s, and never before the feedback onset
+    alpha = trace["alpha"][late].mean(axis=0)
+    for seg, (i, j) in SEGMENTS.items():
+        row[f"period_{seg}_s"] = _nanmean(cycles[[i, j], 0])
+        row[f"alpha_{seg}"] = float(alpha[[i, j]].mean())
+    row.update({f"alpha_{leg}": float(a) for leg, a in zip(LEGS, alpha)})
+    row["error_late"] = float(trace["error"][late].mean())
+    row["fore_fti_min_deg"] = float(np.degrees(trace["network_targets"][trace.t > 1.0, 0, 2].min()))
+    return {k: (None if isinstance(v, float) and not np.isfinite(v) else v) for k, v in row.items()}
+
+
+def _one(params: ControllerParams, seconds: float, seed: int) -> tuple[str | None, dict]:
+    try:
+        fingerprint = code_fingerprint()
+    except CacheError:
+        fingerprint = None
+    return fingerprint, seed_row(walk(params, seconds=seconds, seed=seed), params)
+
+
+def walk_seeds(params: ControllerParams, seeds, seconds: float, jobs: int = 1,
+               cache_dir: Path | str | None = None) -> pd.DataFrame:
+    """Walk ``params`` once per seed; one :func:`seed_row` per seed (index ``seed``, ascending).
+
+    Parameters
+    ----------
+    params : ControllerParams
+    seeds : iterable of int
+        Non-negative, 1 to :data:`MAX_SEEDS` of them; duplicates run once.
+    seconds : float
+        Each walk's length, s (see :func:`medaextra.experiments.walk.walk`).
+    jobs : int
+        Worker processes (:func:`medaextra.workers.run_parallel`).
+    cache_dir : path, optional
+        Keep and reuse per-seed rows there.
+    """
+    import warnings
+
+    check_instance("walk_seeds", "params", params, ControllerParams)
+    try:
+        seeds = list(seeds)
+    except TypeError:
+        raise invalid("walk_seeds", "seeds", seeds, "an iterable of integers") from None
+    for s in seeds:
+        check_int("walk_seeds", "seeds", s, 0)
+    seeds = sorted({int(s) for s in seeds})
+    if not seeds or len(seeds) > MAX_SEEDS:
+        raise invalid("walk_seeds", "seeds", seeds, f"1 to {MAX_SEEDS} integers >= 0")
+    cache = ResultCache(cache_dir) if cache_dir is not None else None
+    key = {"params": json_ready(asdict(params)), "seconds": float(seconds)}
+    found = {s: cache.get(CACHE_NAMESPACE, {**key, "seed": s}) for s in seeds} if cache else {}
+    todo = [s for s in seeds if found.get(s) is None]
+    if cache and todo:
+        cache.check_writable()  # before any walk: a cache that cannot take the rows fails now, not after
+    fresh = dict(zip(todo, run_parallel(partial(_one, params, float(seconds)), todo, jobs))) if todo else {}
+    for s, (fingerprint, row) in fresh.items():
+        if cache and fingerprint == cache.fingerprint:
+            cache.put(CACHE_NAMESPACE, {**key, "seed": s}, json_ready(row))
+        elif cache:
+            warnings.warn(f"seed {s} ran on other code than this process: its row is not cached", CacheWarning,
+                          stacklevel=2)
+    rows = {s: (found[s] if found.get(s) is not None else json_ready(fresh[s][1])) for s in seeds}
+    frame = pd.DataFrame.from_dict(rows, orient="index").rename_axis("seed")
+    return frame.apply(lambda col: col.astype(bool) if col.name == "fell" else pd.to_numeric(col, errors="coerce"))
