@@ -147,3 +147,18 @@ def parse_leg_at(flag: str, value: str) -> tuple[str, float]:
     if not math.isfinite(when) or when <= 0:
         raise ValueError(f"{flag} = {value!r} is invalid: the time must be a finite number of seconds > 0")
     return leg, when
+
+
+def check_seeds(owner: str, seeds, most: int) -> list[int]:
+    """``seeds`` as a sorted list of distinct integers >= 0, 1 to ``most`` of them; raises ValueError
+    naming ``owner``'s ``seeds`` otherwise."""
+    try:
+        values = list(seeds)
+    except TypeError:
+        raise invalid(owner, "seeds", seeds, "an iterable of integers") from None
+    for s in values:
+        check_int(owner, "seeds", s, 0)
+    values = sorted({int(s) for s in values})
+    if not values or len(values) > most:
+        raise invalid(owner, "seeds", values, f"1 to {most} integers >= 0")
+    return values

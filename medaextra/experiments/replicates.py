@@ -22,7 +22,7 @@ from medaextra.control.cpg import period
 from medaextra.experiments.walk import walk
 from medaextra.legs import LEGS
 from medaextra.sim.trace import Trace, touchdowns
-from medaextra.validation import check_instance, check_int, invalid
+from medaextra.validation import check_instance, check_seeds
 from medaextra.workers import run_parallel
 
 CACHE_NAMESPACE = "replicates.seed_row"
@@ -107,15 +107,7 @@ def walk_seeds(params: ControllerParams, seeds, seconds: float, jobs: int = 1,
     import warnings
 
     check_instance("walk_seeds", "params", params, ControllerParams)
-    try:
-        seeds = list(seeds)
-    except TypeError:
-        raise invalid("walk_seeds", "seeds", seeds, "an iterable of integers") from None
-    for s in seeds:
-        check_int("walk_seeds", "seeds", s, 0)
-    seeds = sorted({int(s) for s in seeds})
-    if not seeds or len(seeds) > MAX_SEEDS:
-        raise invalid("walk_seeds", "seeds", seeds, f"1 to {MAX_SEEDS} integers >= 0")
+    seeds = check_seeds("walk_seeds", seeds, MAX_SEEDS)
     cache = ResultCache(cache_dir) if cache_dir is not None else None
     key = {"params": json_ready(asdict(params)), "seconds": float(seconds)}
     found = {s: cache.get(CACHE_NAMESPACE, {**key, "seed": s}) for s in seeds} if cache else {}

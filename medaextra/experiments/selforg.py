@@ -47,7 +47,7 @@ from medaextra.validation import (
     check_finite,
     check_in_range,
     check_instance,
-    check_int,
+    check_seeds,
     invalid,
     is_real,
 )
@@ -312,15 +312,7 @@ def run_seeds(params: SelforgParams, seeds, jobs: int = 1, scheduler: str | None
     import warnings
 
     check_instance("run_seeds", "params", params, SelforgParams)
-    try:
-        seeds = list(seeds)
-    except TypeError:
-        raise invalid("run_seeds", "seeds", seeds, "an iterable of integers") from None
-    for s in seeds:
-        check_int("run_seeds", "seeds", s, 0)
-    seeds = sorted({int(s) for s in seeds})
-    if not seeds or len(seeds) > MAX_SEEDS:
-        raise invalid("run_seeds", "seeds", seeds, f"1 to {MAX_SEEDS} integers >= 0")
+    seeds = check_seeds("run_seeds", seeds, MAX_SEEDS)
     cache = ResultCache(cache_dir) if cache_dir is not None else None
     cell = canonical_params(params)
 
