@@ -48,19 +48,17 @@ $(STAMP): requirements.txt pyproject.toml
 
 venv: $(STAMP)
 
-# Jupyter Book's cache keys a notebook by its own code only; the fingerprint of the package, data and lock
-# file is kept beside it, and a change re-executes every notebook (results are never stale). --all rewrites
-# every page, so a changed _config.yml reaches pages whose source did not change (executed notebooks still
-# come from the cache).
+# Jupyter Book's cache keys a notebook by its own code only. What else its outputs depend on: the medaextra
+# modules it imports, with everything they import, and the lock file, shipped data, Kiel tracker files,
+# perturbation and versions. `medaextra book-cache` keeps each notebook's fingerprint of those in
+# _build/.fingerprints.json and removes from the cache only the notebooks whose fingerprint changed, naming
+# them and the changed modules (a plot module's edit re-executes the chapters that import it; the long
+# runs' seeds still come from .cache/book, keyed by the experiment's own modules). Results are never
+# stale. Without a cache every notebook runs. --all re-reads every page, so that a removed notebook is
+# executed again and a changed _config.yml reaches every page (the others still come from the cache).
 book: venv $(MATHJAX)
-	@fp=$$($(PY) -m medaextra fingerprint); \
-	if [ -d _build/.jupyter_cache ] && [ "$$(cat _build/.fingerprint 2>/dev/null || true)" != "$$fp" ]; then \
-	  echo "book: the package, its data or the lock file changed since the last build: re-executing every notebook"; \
-	  rm -rf _build/.jupyter_cache _build/jupyter_execute; \
-	fi; \
-	mkdir -p _build; echo "$$fp" > _build/.fingerprint.new
+	$(PY) -m medaextra book-cache
 	MEDAEXTRA_CACHE_DIR=$(BOOK_CACHE) $(JB) build . --all --builder html -n -W --keep-going
-	@mv _build/.fingerprint.new _build/.fingerprint
 	@echo "book: $(CURDIR)/_build/html/index.html"
 
 test: venv unit nbval book-test html-test browser-test

@@ -12,7 +12,8 @@ data flow, and a lower layer never imports a higher one (``tests/test_layers.py`
 ``plots``        one module per figure topic
 
 Below all of them sit the helpers ``legs`` (the one leg order), ``validation``, ``paths``,
-``settings``, ``cache`` and ``workers``; above them ``cli``/``commands`` and ``notebook``.
+``settings``, ``imports`` (the import graph), ``fingerprint`` (what a result depends on), ``cache``
+and ``workers``; above them ``cli``/``commands``, ``notebook`` and ``bookcache``.
 
 References. "thesis §N" and "thesis Table/Fig/Eq N" point into the thesis. A bare "§N.M" and "bug N"
 point into the book's appendix *What the original implementation did* (``book/original.md``), which

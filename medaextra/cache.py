@@ -1,26 +1,27 @@
 """A result cache that cannot lie: JSON entries keyed by their inputs *and* the code that made them.
 
-Long experiments (:mod:`medaextra.experiments.selforg`) keep one entry per seed. An entry is found by a key, the
-sha256 of
+Long experiments keep one entry per seed (:mod:`medaextra.experiments.selforg`,
+:mod:`medaextra.experiments.replicates`). An entry is found by a key, the sha256 of
 
 * a namespace (what was computed, e.g. ``"selforg.run_seed"``),
 * the inputs (a JSON object: the parameters and the seed),
-* :func:`code_fingerprint`: every source file of the package, the lock file (``requirements.txt``)
-  and ``pyproject.toml``, every shipped data file under ``data/``, the tracker files of
-  ``$MEDAEXTRA_KIEL_DIR`` when it is set, the perturbation ``$MEDAEXTRA_PERTURB``
-  (:func:`medaextra.settings.perturbation`), and the versions of Python, numpy, pandas and pybullet,
+* the fingerprint of the code that computes it (:mod:`medaextra.fingerprint`): each experiment passes
+  :func:`closure_fingerprint` of its own module, the sources of that module and of every
+  ``medaextra`` module it imports, transitively, plus the lock file and ``pyproject.toml``, the
+  shipped data under ``data/``, the tracker files of ``$MEDAEXTRA_KIEL_DIR`` when it is set, the
+  perturbation ``$MEDAEXTRA_PERTURB`` and the versions of Python, numpy, pandas and pybullet. An edit
+  of a figure (``plots/``), of a chapter's helpers (``notebook.py``) or of a notebook changes no key
+  of a self-organization seed; an edit of the controller, the simulator or the gait analysis it runs
+  changes every one. Without a fingerprint a cache uses :func:`code_fingerprint`, the same over every
+  source of the package,
 * the entry schema version.
 
 The sources are hashed as they were when the process first imported ``medaextra``
-(:data:`medaextra.SOURCES_AT_IMPORT`). If they have changed since, the process may be running older
-code than the files say, and :func:`code_fingerprint` raises :class:`StaleCodeError`: restart the
-process (the Jupyter kernel) to run and cache the new code. Results computed in worker processes
-carry the worker's fingerprint and are stored only if it is the caller's.
-
-The fingerprint is computed once per process and file: a file's digest is reused while its path,
-size, modification time and inode are unchanged, so a long run of seeds reads the inputs once. Of
-``$MEDAEXTRA_KIEL_DIR`` only the tracker files the loader reads are hashed
-(:data:`KIEL_TRACKER_FILES`), not a video or anything else beside them.
+(:data:`medaextra.SOURCES_AT_IMPORT`). If one that the fingerprint covers has changed since, the
+process may be running older code than the files say, and the fingerprint raises
+:class:`StaleCodeError`: restart the process (the Jupyter kernel) to run and cache the new code.
+Results computed in worker processes carry the worker's fingerprint (of the same modules) and are
+stored only if it is the caller's.
 
 The entry itself is a JSON file that repeats its schema version, key, namespace, inputs and
 fingerprint and carries a sha256 checksum over all of them and the result. :meth:`ResultCache.get`
@@ -53,30 +54,26 @@ import hashlib
 import json
 import math
 import os
-import platform
 import stat
 import tempfile
 import warnings
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import numpy as np
 
-import medaextra
-from medaextra import source_digests
+from medaextra.fingerprint import (  # noqa: F401 - the fingerprints are part of the cache's interface
+    FINGERPRINT_PACKAGES,
+    KIEL_TRACKER_FILES,
+    StaleCodeError,
+    closure_fingerprint,
+    code_fingerprint,
+    fingerprint_inputs,
+)
 from medaextra.paths import atomic_target
-from medaextra.settings import CACHE_ENV, perturbation
+from medaextra.settings import CACHE_ENV
 
 SCHEMA_VERSION: int = 1
 """Version of the entry layout; a change makes every older entry a miss."""
-
-
-FINGERPRINT_PACKAGES: tuple[str, ...] = ("numpy", "pandas", "pybullet")
-
-
-KIEL_TRACKER_FILES: tuple[str, ...] = tuple(f"Tracker{i}.txt" for i in range(1, 7))
-"""The files of ``$MEDAEXTRA_KIEL_DIR`` that :func:`code_fingerprint` hashes: those the loader reads
-(:data:`medaextra.data.kiel.KIEL_MAPPING`), not a video or anything else beside them."""
 
 
 MAX_ENTRY_BYTES: int = 32 * 2**20
@@ -87,101 +84,6 @@ is not an entry this package wrote."""
 
 class CacheError(ValueError):
     """The cache folder cannot be used; the message names it."""
-
-
-class StaleCodeError(CacheError):
-    """The package's sources changed after this process imported it."""
-
-
-def _package_root() -> Path:
-    return Path(__file__).resolve().parent
-
-
-_DIGESTS: dict[str, tuple[tuple, bytes]] = {}  # path -> ((size, mtime_ns, inode, device), sha256 digest)
-
-
-def _file_digest(path: Path) -> bytes:
-    """sha256 of a file's bytes, read in chunks, reused while its size, mtime and inode are unchanged."""
-    st = path.stat()
-    sig = (st.st_size, st.st_mtime_ns, st.st_ino, st.st_dev)
-    memo = _DIGESTS.get(str(path))
-    if memo is not None and memo[0] == sig:
-        return memo[1]
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for chunk in iter(lambda: fh.read(1 << 20), b""):
-            h.update(chunk)
-    _DIGESTS[str(path)] = (sig, h.digest())
-    return h.digest()
-
-
-def _hash_files(h, root: Path, paths: list[Path]) -> None:
-    for path in sorted(paths):
-        rel = path.relative_to(root).as_posix() if path.is_relative_to(root) else path.as_posix()
-        h.update(rel.encode() + b"\0")
-        try:
-            h.update(_file_digest(path))
-        except OSError as exc:  # an unreadable input is part of the state too
-            h.update(f"unreadable: {exc.strerror}".encode())
-
-
-def fingerprint_inputs(root: Path | None = None) -> list[Path]:
-    """The files :func:`code_fingerprint` hashes (package sources, lock file, shipped data, tracker folder)."""
-    pkg = _package_root() if root is None else Path(root) / "medaextra"
-    repo = pkg.parent
-    files = [p for p in pkg.rglob("*.py") if "__pycache__" not in p.parts]
-    return files + _other_inputs(repo)
-
-
-def _other_inputs(repo: Path) -> list[Path]:
-    files = [p for p in (repo / "requirements.txt", repo / "pyproject.toml") if p.is_file()]
-    data = repo / "data"
-    if data.is_dir():
-        files += [p for p in data.rglob("*") if p.is_file()]
-    kiel = os.environ.get("MEDAEXTRA_KIEL_DIR", "").strip()
-    if kiel and Path(kiel).expanduser().is_dir():
-        folder = Path(kiel).expanduser()
-        files += [folder / name for name in KIEL_TRACKER_FILES if (folder / name).is_file()]
-    return files
-
-
-def code_fingerprint(root: Path | None = None) -> str:
-    """sha256 (hex) of everything that can change a computed result (see the module docstring).
-
-    ``root`` is a repository root whose files are hashed as they are now; by default the running
-    package, whose sources are taken as this process imported them.
-
-    Raises
-    ------
-    StaleCodeError
-        (default ``root`` only) The package's sources have changed since this process imported it.
-    """
-    if root is not None:
-        repo = Path(root)
-        return _fingerprint(repo, source_digests(repo / "medaextra"))
-    at_import = medaextra.SOURCES_AT_IMPORT
-    now = source_digests()
-    changed = sorted(k for k, v in now.items() if at_import.get(k) != v)
-    changed += sorted(set(at_import) - set(now))
-    if changed:
-        raise StaleCodeError(f"medaextra's sources changed after this process imported them ({', '.join(changed[:5])}): "
-                             "restart the process (the Jupyter kernel) so that the code that runs is the code on disk")
-    return _fingerprint(_package_root().parent, at_import)
-
-
-def _fingerprint(repo: Path, sources: dict[str, str]) -> str:
-    h = hashlib.sha256(f"schema {SCHEMA_VERSION}\0".encode())
-    for rel, digest in sorted(sources.items()):
-        h.update(f"medaextra/{rel}\0{digest}\0".encode())
-    _hash_files(h, repo, _other_inputs(repo))
-    h.update(f"perturbation {perturbation()!r}\0".encode())  # a perturbed result is another result
-    h.update(f"python {platform.python_version()} {platform.machine()}\0".encode())
-    for pkg in FINGERPRINT_PACKAGES:
-        try:
-            h.update(f"{pkg} {version(pkg)}\0".encode())
-        except PackageNotFoundError:
-            h.update(f"{pkg} missing\0".encode())
-    return h.hexdigest()
 
 
 def json_ready(value):
@@ -221,7 +123,8 @@ class ResultCache:
     folder : path
         Created (with its parents) on first write; must not be a file.
     fingerprint : str, optional
-        Default :func:`code_fingerprint` of the running package.
+        The fingerprint of the code whose results it keeps, e.g. :func:`closure_fingerprint` of the
+        experiment's module; default :func:`code_fingerprint` of the running package (every source).
     """
 
     def __init__(self, folder: Path | str, fingerprint: str | None = None) -> None:

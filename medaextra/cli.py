@@ -1,7 +1,7 @@
 """Command-line interface: ``medaextra`` / ``python -m medaextra``.
 
-:func:`build_parser` defines the commands; each is a function of :mod:`medaextra.commands` that takes
-the parsed arguments and returns an exit code.
+:func:`build_parser` defines the commands; each is a function of :mod:`medaextra.commands` (``book-cache``:
+of :mod:`medaextra.bookcache`) that takes the parsed arguments and returns an exit code.
 Bad input is refused before any work is done: options are parsed by typed, bounded parsers
 (argparse then prints the usage and one error line naming the option), output paths are checked
 before a simulation starts (:func:`medaextra.paths.check_output`; an existing file is replaced only
@@ -41,7 +41,12 @@ def _number(low: float | None = None, high: float | None = None, integer: bool =
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every subcommand."""
+    """The argument parser with every subcommand; the choices of presets, feedback rules and grounds
+    come from their registries (a new one is one entry there)."""
+    from medaextra.control.feedback import RULES
+    from medaextra.control.presets import PRESETS
+    from medaextra.sim.terrain import TERRAINS
+
     parser = argparse.ArgumentParser(
         prog="medaextra",
         description="The MedaExtra stick-insect robot thesis, reproducible: data, robot, controller, experiments.",
@@ -59,7 +64,21 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("fingerprint", help="sha256 of the package sources, lock file and data (the cache key)")
     p.add_argument("--files", action="store_true", help="list the files it covers first")
+    p.add_argument("--module", action="append", default=None, metavar="MODULE",
+                   help="only the sources of this module and all it imports (repeatable), as a result cache keys "
+                        "them, e.g. medaextra.experiments.selforg")
     p.set_defaults(func=commands.cmd_fingerprint)
+
+    p = sub.add_parser("book-cache", help="before a book build: drop from Jupyter Book's cache the notebooks whose "
+                                          "imported modules, data or lock file changed, and say which and why")
+    p.add_argument("--toc", default="_toc.yml", help="the book's table of contents (default _toc.yml)")
+    p.add_argument("--cache", default="_build/.jupyter_cache",
+                   help="the Jupyter cache (default _build/.jupyter_cache)")
+    p.add_argument("--fingerprints", default=None,
+                   help="each notebook's fingerprint at the last build (default: _build/.fingerprints.json "
+                        "beside --toc)")
+    p.add_argument("--dry-run", action="store_true", help="only say what would be re-executed; change nothing")
+    p.set_defaults(func=_book_cache)
 
     p = sub.add_parser("traces", help="Kiel foot traces: summary of a recording, synthetic stand-in")
     tr_sub = p.add_subparsers(dest="traces_command", metavar="ACTION", required=True)
@@ -113,8 +132,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=commands.cmd_mi_sweep)
 
     p = sub.add_parser("walk", help="walk online: CPG, premotor network, force feedback, dual-rate learner")
-    p.add_argument("--preset", choices=("thesis", "corrected", "selforg", "emergent"), default="thesis",
-                   help="controller preset (selforg and emergent run on compliant joints, emergent on compliant feet)")
+    p.add_argument("--preset", choices=PRESETS, default="thesis",
+                   help="preset: a controller and the simulator it is meant for (selforg and emergent on "
+                        "compliant joints, emergent on compliant feet)")
     p.add_argument("--alpha", default=None,
                    help="'adaptive', a fixed feedback strength, or 0 (for emergent: every load coupling off); "
                         "default: the preset's (adaptive for thesis and corrected)")
@@ -143,11 +163,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--alpha", default=None,
                    help="0 (uncoupled control; for emergent every load coupling off), a fixed value, or 'adaptive' "
                         "(default: the preset's fixed alpha)")
-    p.add_argument("--preset", choices=("selforg", "emergent", "corrected"), default="selforg",
-                   help="controller preset (default selforg; emergent: chapter 10's operating point on compliant feet)")
+    p.add_argument("--preset", choices=PRESETS, default="selforg",
+                   help="preset (default selforg; emergent: chapter 10's operating point on compliant feet); "
+                        "its cells run on compliant joints unless --stiff")
     p.add_argument("--neighbour", type=_number(0.0, 10.0), default=0.0,
                    help="Owaki-style neighbour-load gain (default 0: decoupled legs)")
-    p.add_argument("--rule", choices=("local", "neighbour", "tegotae"), default=None,
+    p.add_argument("--rule", choices=tuple(RULES), default=None,
                    help="feedback rule (default: neighbour with --neighbour > 0, else the preset's)")
     p.add_argument("--weights", default=None, metavar="A,P,C",
                    help="tegotae rule: weights of the leg in front, the leg behind and the contralateral leg "
@@ -155,11 +176,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--swing", type=_number(0.0, 10.0, low_open=True), default=None, metavar="S",
                    help="fixed swing time, s: the stance share then falls as --mi rises (default: stance share 0.70)")
     p.add_argument("--soft-feet", action="store_true",
-                   help="compliant foot contacts (medaextra.sim.physics.SOFT_FOOT_STIFFNESS_N_M and _DAMPING_N_S_M) "
+                   help="compliant foot contacts (medaextra.control.presets.SOFT_FEET) "
                         "instead of rigid ones")
     p.add_argument("--friction", type=_number(0.0, 10.0, low_open=True), default=None,
                    help="foot friction coefficient (default 0.5)")
-    p.add_argument("--terrain", choices=("plane", "slope", "rough"), default="plane",
+    p.add_argument("--terrain", choices=tuple(TERRAINS), default="plane",
                    help="the ground: level (default), a 5-degree slope uphill, or random blocks up to 1 cm")
     p.add_argument("--masses", default="thesis", help="mass model: thesis (default) or insect")
     p.add_argument("--knock", action="append", default=[], metavar="LEG@S",
@@ -170,10 +191,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seconds", type=_number(5.0, MAX_SECONDS, low_open=True), default=40.0,
                    help="simulated seconds per seed (default 40)")
     p.add_argument("--stiff", action="store_true", help="stiff position servo instead of compliant joints")
-    p.add_argument("--jobs", type=_number(1, 1024, integer=True), default=1,
-                   help="parallel worker processes (capped at the available cores)")
+    p.add_argument("--jobs", type=_number(1, 1024, integer=True), default=None,
+                   help="parallel worker processes (default: $MEDAEXTRA_JOBS, else every available core; "
+                        "capped at the available cores)")
     p.add_argument("--dask", default=None, metavar="ADDRESS",
-                   help="run on a Dask cluster at ADDRESS ('local' starts one with --jobs workers)")
+                   help="run on a Dask cluster at ADDRESS ('local' starts one with --jobs workers; "
+                        "default: $MEDAEXTRA_DASK, else worker processes)")
     p.add_argument("--no-cache", action="store_true",
                    help="do not read or write the result cache ($MEDAEXTRA_CACHE_DIR or .cache/book)")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -188,6 +211,14 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--ticks", type=_number(10, 1_000_000, integer=True), default=1000,
                    help="control ticks per benchmark repeat (default 1000)")
     q.set_defaults(func=commands.cmd_robot_check)
+    q = rb_sub.add_parser("tick", help="benchmark: a walk's closed-loop tick against the physics inside it")
+    q.add_argument("--preset", choices=PRESETS, default="emergent",
+                   help="controller preset, on the simulator it is meant for (default emergent)")
+    q.add_argument("--seconds", type=_number(1, 600), default=10.0, help="simulated seconds per repeat (default 10)")
+    q.add_argument("--seed", type=_number(0, 2**31 - 1, integer=True), default=1, help="walk seed (default 1)")
+    q.add_argument("--repeats", type=_number(1, 100, integer=True), default=3, help="repeats, best kept (default 3)")
+    q.add_argument("--json", action="store_true", help="print JSON")
+    q.set_defaults(func=commands.cmd_robot_tick)
     q = rb_sub.add_parser("urdf", help="write the generated URDF")
     q.add_argument("--masses", default="thesis", help="mass model: thesis (default) or insect")
     q.add_argument("--out", default=None, help="file to write (default, or '-': stdout)")
@@ -200,6 +231,13 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("paths", nargs="+", help="notebook files")
     q.set_defaults(func=commands.cmd_notebooks_refresh)
     return parser
+
+
+def _book_cache(args: argparse.Namespace) -> int:
+    """``book-cache``: :func:`medaextra.bookcache.command`, imported when it runs (as the commands are)."""
+    from medaextra.bookcache import command
+
+    return command(args)
 
 
 def _silence_stdout() -> None:

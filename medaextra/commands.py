@@ -57,20 +57,16 @@ def cmd_env(args: argparse.Namespace) -> int:
     from medaextra.notebook import environment_report
 
     report = environment_report()
-    if args.json:
-        print(_dump(report["value"].to_dict()))
-    else:
-        print(report.to_string())
+    print(_dump(report["value"].to_dict()) if args.json else report.to_string())
     return 0
 
 
 def cmd_fingerprint(args: argparse.Namespace) -> int:
-    from medaextra.cache import code_fingerprint, fingerprint_inputs
+    from medaextra.cache import closure_fingerprint, code_fingerprint, fingerprint_inputs
 
     if args.files:
-        for path in sorted(fingerprint_inputs()):
-            print(path)
-    print(code_fingerprint())
+        print("\n".join(str(path) for path in sorted(fingerprint_inputs(modules=args.module))))
+    print(code_fingerprint() if args.module is None else closure_fingerprint(args.module))
     return 0
 
 
@@ -154,6 +150,14 @@ def cmd_robot_check(args: argparse.Namespace) -> int:
         print(f"replay at {result['replay_period_s']} s per cycle, foot RMSE mm: {err}")
         print(f"closed loop {result['steps_per_s_closed_loop']:.0f} steps/s, bare {result['steps_per_s_bare']:.0f} "
               f"steps/s, ratio {result['ratio']:.2f}, {result['real_time_factor_closed_loop']:.1f}x real time")
+    return 0
+
+
+def cmd_robot_tick(args: argparse.Namespace) -> int:
+    from medaextra.experiments.benchmarks import describe_tick, tick_benchmark
+
+    result = tick_benchmark(preset=args.preset, seconds=args.seconds, seed=args.seed, repeats=args.repeats)
+    print(_dump(result) if args.json else describe_tick(result, args.repeats))
     return 0
 
 
@@ -259,8 +263,10 @@ def cmd_mi_sweep(args: argparse.Namespace) -> int:
 
 
 def _parse_alpha(text: str):
-    if text == "adaptive":
-        return None
+    from medaextra.control.controller import ADAPTIVE
+
+    if text == ADAPTIVE:
+        return ADAPTIVE
     try:
         value = float(text)
     except ValueError:
@@ -271,24 +277,20 @@ def _parse_alpha(text: str):
 
 
 def _preset_alpha(name: str, text: str | None):
-    """``--alpha``: None (adaptive), a number, or, when not given, the preset's own alpha."""
+    """``--alpha``: ``adaptive`` (ADAPTIVE), a number, or, when not given, the preset's own alpha."""
     from medaextra.control.presets import preset
 
     return preset(name).alpha if text is None else _parse_alpha(text)
 
 
 def cmd_walk(args: argparse.Namespace) -> int:
-    from dataclasses import replace
-
     from medaextra.control.presets import preset
     from medaextra.experiments.walk import sim_for, summary, walk
     from medaextra.sim.trace import OUTPUT_SCHEMA_VERSION
 
     alpha = _preset_alpha(args.preset, args.alpha)
-    params = preset(args.preset, alpha=alpha)
-    if alpha is None:
-        params = replace(params, alpha=None)  # adaptive, with the preset's rule
-    args.alpha = "adaptive" if alpha is None else f"{alpha:g}"
+    params = preset(args.preset, alpha=alpha)  # ADAPTIVE: adapted with the preset's rule
+    args.alpha = alpha if isinstance(alpha, str) else f"{alpha:g}"
     sim = sim_for(args.preset, masses=args.masses)
     check_distinct({"--csv": args.csv, "--video": check_named(args.video, "--video")})
     _output(args.csv, args.force, "--csv")
@@ -334,8 +336,8 @@ def cmd_selforg(args: argparse.Namespace) -> int:
     from medaextra.cache import ResultCache
     from medaextra.control.presets import preset
     from medaextra.experiments import selforg
-    from medaextra.settings import default_cache_dir
-    from medaextra.experiments.walk import SOFT_FEET
+    from medaextra.settings import dask_scheduler, default_cache_dir
+    from medaextra.control.presets import SOFT_FEET
     from medaextra.workers import capped_jobs
 
     perturbation = tuple((kind, *parse_leg_at(flag, value)) for kind, flag, values in
@@ -360,12 +362,12 @@ def cmd_selforg(args: argparse.Namespace) -> int:
     sim = SOFT_FEET if args.soft_feet else ()
     if args.friction is not None:
         sim += (("foot_friction", args.friction),)
-    params = selforg.SelforgParams(preset=args.preset, alpha=_preset_alpha(args.preset, args.alpha), mi=args.mi,
+    params = selforg.Cell(preset=args.preset, alpha=_preset_alpha(args.preset, args.alpha), mi=args.mi,
                                    seconds=args.seconds, compliant=not args.stiff,
                                    perturbation=perturbation, overrides=overrides, sim_overrides=sim,
                                    terrain=args.terrain, masses=args.masses)
-    jobs, note = capped_jobs(args.jobs)
-    if note and args.dask is None:
+    jobs, note = capped_jobs(args.jobs)  # None: $MEDAEXTRA_JOBS (a bad value is an error now) or the cores
+    if note and args.dask is None and dask_scheduler() is None:  # no note for a Dask cluster
         print(f"note: {note}", file=sys.stderr)
     cache = None if args.no_cache else default_cache_dir()
     if cache is not None:

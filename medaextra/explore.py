@@ -8,15 +8,15 @@ behind them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from medaextra.analysis.footfalls import footfalls
 from medaextra.analysis.gait import analyse_footfalls
 from medaextra.control.feedback import RULES
-from medaextra.control.presets import EMERGENT_ALPHA, EMERGENT_MI, neighbour_gain_for, preset
-from medaextra.experiments.walk import sim_for
+from medaextra.control.presets import EMERGENT_ALPHA, EMERGENT_MI, neighbour_gain_for
+from medaextra.experiments.selforg import Cell
 from medaextra.legs import LEGS
 from medaextra.notebook import VideoClip, embed_video, video_settings
 from medaextra.plots.style import LEG_COLOURS
@@ -30,7 +30,8 @@ LIVE_ENV = "MEDAEXTRA_LIVE"
 
 @dataclass(frozen=True, kw_only=True)
 class ExploreParams:
-    """What a reader can change (defaults: the emergent preset's operating point).
+    """What a reader can change (defaults: the emergent preset's operating point): the controls of one
+    walk, which is a :class:`~medaextra.experiments.selforg.Cell` of the ``emergent`` preset (:meth:`cell`).
 
     Attributes
     ----------
@@ -44,7 +45,7 @@ class ExploreParams:
     seed : int
         Random initial phases and force noise.
     seconds : float
-        Simulated time, s (feedback starts at 3 s).
+        Simulated time, s (feedback starts at 3 s; 6 to 120).
     """
 
     mi: float = EMERGENT_MI
@@ -59,12 +60,17 @@ class ExploreParams:
         check_in_range(owner, "alpha", self.alpha, 0.0, 0.2)
         check_choice(owner, "rule", self.rule, tuple(RULES))
         check_int(owner, "seed", self.seed, 0)
-        check_in_range(owner, "seconds", self.seconds, 4.0, 120.0)
+        check_in_range(owner, "seconds", self.seconds, 6.0, 120.0)
+
+    def cell(self) -> Cell:
+        """This walk as a cell: the ``emergent`` preset at this MI and alpha, with this rule (its neighbour
+        gain ``g = alpha x`` the preset's ratio; 0 for ``local`` and for the control)."""
+        gain = 0.0 if self.alpha == 0 or self.rule == "local" else neighbour_gain_for(self.alpha)
+        return Cell(preset="emergent", alpha=self.alpha, mi=self.mi, seconds=self.seconds,
+                    overrides=(("feedback.rule", self.rule), ("feedback.neighbour_gain", gain)))
 
     def controller_params(self):
-        p = replace(preset("emergent", alpha=self.alpha), mi=self.mi)
-        gain = 0.0 if self.alpha == 0 or self.rule == "local" else neighbour_gain_for(self.alpha)
-        return replace(p, feedback=replace(p.feedback, rule=self.rule, neighbour_gain=gain))
+        return self.cell().controller_params()
 
 
 @dataclass(frozen=True)
@@ -87,7 +93,8 @@ class Exploration:
 
 def explore(params: ExploreParams) -> Exploration:
     """Walk once with ``params`` and analyse the measured footfalls; the video shows the last 4 s."""
-    cp, sim = params.controller_params(), sim_for("emergent")
+    cell = params.cell()
+    cp, sim = cell.controller_params(), cell.sim_params()
     start = max(cp.learning_start_s, params.seconds - 4.0)
     clip = embed_video(lambda path: record(cp, path, seconds=params.seconds, seed=params.seed, sim=sim,
                                            windows=((start, params.seconds),), title=f"seed {params.seed}",
@@ -128,7 +135,7 @@ class Explorer:
         self.alpha = w.FloatSlider(value=p.alpha, min=0.0, max=0.1, step=0.005, description="alpha", readout_format=".3f")
         self.rule = w.Dropdown(options=list(RULES), value=p.rule, description="rule")
         self.seed = w.BoundedIntText(value=p.seed, min=0, max=10_000, description="seed")
-        self.seconds = w.FloatSlider(value=p.seconds, min=4.0, max=60.0, step=1.0, description="seconds")
+        self.seconds = w.FloatSlider(value=p.seconds, min=6.0, max=60.0, step=1.0, description="seconds")
         self.button = w.Button(description="Run", button_style="primary")
         self.output = w.Output()
         self.button.on_click(self.run)

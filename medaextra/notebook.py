@@ -6,17 +6,19 @@ nbval and in the book build.
 
 from __future__ import annotations
 
+import base64
 import os
 import platform
 import subprocess
 import sys
+from collections.abc import Mapping
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from medaextra.paths import repository_root
-from medaextra.plots.video import video_html
 from medaextra.settings import FAST_ENV, fast_mode
 
 REPORTED_PACKAGES: tuple[str, ...] = (
@@ -89,6 +91,60 @@ def glue_all(values: dict) -> None:
     """:func:`glue` each ``name: value`` or ``name: (value, fmt)`` of ``values``."""
     for name, value in values.items():
         glue(name, *value) if isinstance(value, tuple) else glue(name, value)
+
+
+def glue_fields(values, formats: dict[str, str | None]) -> None:
+    """:func:`glue` each name of ``formats`` with its value in ``values`` (a mapping, or an object whose
+    attribute it is) in the format given: ``glue_fields(numbers, {"tau_thesis": ".2f"})``. A value that is
+    a list, tuple or array (numbers per leg or per segment) is glued as :func:`joined` text in that format.
+    A chapter glues a record of named numbers from the package this way, the names and formats visible.
+    """
+    for name, fmt in formats.items():
+        value = values[name] if isinstance(values, Mapping) else getattr(values, name)
+        if isinstance(value, (list, tuple, np.ndarray)) and fmt is not None:
+            glue(name, joined(value, fmt))
+        else:
+            glue(name, value, fmt)
+
+
+def joined(values, fmt: str = ".0f", sep: str = " / ") -> str:
+    """Each of ``values`` formatted with ``fmt``, joined by ``sep``: ``joined([1.23, 4.5], ".1f")`` is
+    ``"1.2 / 4.5"`` (per-leg or per-segment numbers in one glued phrase)."""
+    return sep.join(format(v, fmt) for v in values)
+
+
+def span(values, fmt: str = ".3f", sep: str = "-") -> str:
+    """The smallest and largest of ``values``, formatted with ``fmt`` and joined by ``sep``:
+    ``span([0.2, 0.15, 0.31], ".2f")`` is ``"0.15-0.31"``."""
+    values = np.asarray(values, float)
+    return f"{format(values.min(), fmt)}{sep}{format(values.max(), fmt)}"
+
+
+UNIT_SUFFIXES: tuple[tuple[str, str], ...] = (
+    ("_m_s", "m/s"), ("_bl_s", "BL/s"), ("_deg_s", "deg/s"), ("_mm", "mm"), ("_ms", "ms"), ("_nm", "N m"),
+    ("_deg", "deg"), ("_kg", "kg"), ("_px", "px"), ("_m", "m"), ("_s", "s"), ("_n", "N"),
+)
+"""Column-name endings of the package's records and the unit each stands for (longest first)."""
+
+
+def readable_name(name) -> str:
+    """A record's field name as a table header: ``forward_speed_m_s`` -> ``forward speed [m/s]``
+    (:data:`UNIT_SUFFIXES`), other underscores spaces."""
+    name = str(name)
+    for suffix, unit in UNIT_SUFFIXES:
+        if name.endswith(suffix) and len(name) > len(suffix):
+            return f"{name[: -len(suffix)].replace('_', ' ')} [{unit}]"
+    return name.replace("_", " ")
+
+
+def readable(frame: pd.DataFrame) -> pd.DataFrame:
+    """``frame`` with its column names written for readers (:func:`readable_name`).
+
+    The package's records name their fields in snake case with a unit suffix; as table headers such
+    names cannot wrap, so a table of several of them is wider than the page column. With spaces the
+    headers wrap and the table fits.
+    """
+    return frame.rename(columns=readable_name)
 
 
 def git_commit(root: Path | None = None) -> str:
@@ -198,12 +254,24 @@ def video_settings() -> dict:
     return {"fps": 10.0, "width": 256, "height": 144} if fast_mode() else {"fps": 20.0, "width": 384, "height": 224}
 
 
-def embed_video(make) -> VideoClip:
-    """Run ``make(path)`` (it writes a video to ``path``, e.g. :func:`medaextra.plots.video.record`) in a
-    temporary folder and return the clip to show; nothing is left on disk."""
+def video_html(path: Path | str, width: int | None = None) -> str:
+    """An HTML ``<video>`` element with the file embedded (base64), looping, muted, with controls."""
+    path = Path(path)
+    kind = "mp4" if path.suffix.lower() == ".mp4" else "webm"
+    data = base64.b64encode(path.read_bytes()).decode("ascii")
+    size = f' width="{width}"' if width else ""
+    return (f'<video controls loop muted autoplay playsinline{size}>'
+            f'<source src="data:video/{kind};base64,{data}" type="video/{kind}"></video>')
+
+
+def embed_video(make, *args, **kwargs) -> VideoClip:
+    """Run ``make(*args, path=path, **kwargs)`` (it writes a video to ``path``, e.g.
+    :func:`medaextra.plots.video.record`) in a temporary folder and return the clip to show; nothing is
+    left on disk. So a chapter passes the recorder and its arguments, without a wrapper of its own:
+    ``embed_video(record, params, seconds=15.0, **video_settings())``."""
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "clip.mp4"
-        result = make(path)
+        result = make(*args, path=path, **kwargs)
         return VideoClip(video_html(path), path.stat().st_size, result)

@@ -1,16 +1,20 @@
 """What the environment sets: fast mode for the book's tests, the folder of real Kiel recordings, the
-result cache.
+result cache, a perturbation, and where the seeds of an experiment run.
 
 ``MEDAEXTRA_FAST``      shorter runs (the test suite's notebooks); see :func:`fast_mode`
 ``MEDAEXTRA_KIEL_DIR``  a folder of real Kiel tracker files (default: the synthetic stand-in)
 ``MEDAEXTRA_CACHE_DIR`` where experiments keep per-seed results (:func:`default_cache_dir`)
 ``MEDAEXTRA_PERTURB``   a relative perturbation that stands in for another CPU (:func:`perturbation`)
+``MEDAEXTRA_JOBS``      worker processes when a call asks for none (:func:`jobs`; default: the cores)
+``MEDAEXTRA_DASK``      ``local`` or a Dask scheduler's address: experiments send their seeds there
+                        when a call names no scheduler (:func:`dask_scheduler`; default: worker processes)
 """
 
 from __future__ import annotations
 
 import math
 import os
+import re
 import zlib
 from pathlib import Path
 
@@ -127,3 +131,71 @@ def perturbed(values: np.ndarray, stream: str, scale: float | np.ndarray | None 
     rng = np.random.default_rng([PERTURB_SEED, zlib.crc32(stream.encode())])
     z = rng.standard_normal(a.shape)
     return a + rel * (np.abs(a) if scale is None else np.asarray(scale, float)) * z
+
+
+JOBS_ENV = "MEDAEXTRA_JOBS"
+"""Environment variable: worker processes for a call that asks for none (unset or empty: the cores)."""
+
+
+MAX_JOBS: int = 1024
+"""The most worker processes :data:`JOBS_ENV` may ask for (the command line's ``--jobs`` takes as many)."""
+
+
+def jobs(environ: dict[str, str] | None = None) -> int | None:
+    """The worker processes ``MEDAEXTRA_JOBS`` asks for: 1 to :data:`MAX_JOBS`, or None when it is unset or
+    empty (then :func:`medaextra.workers.default_jobs` uses the cores this process may run on). A number
+    above the cores is lowered to them where the workers start (:func:`medaextra.workers.capped_jobs`).
+
+    Raises
+    ------
+    ValueError
+        For anything but a whole number in [1, MAX_JOBS], naming the variable and the value.
+    """
+    env = os.environ if environ is None else environ
+    raw = env.get(JOBS_ENV, "")
+    value = raw.strip()
+    if not value:
+        return None
+    if not (re.fullmatch(r"[0-9]+", value) and 1 <= int(value) <= MAX_JOBS):
+        raise ValueError(f"{JOBS_ENV}={raw!r} is invalid: use a whole number of worker processes from 1 to "
+                         f"{MAX_JOBS} (unset or empty: as many as the cores)")
+    return int(value)
+
+
+DASK_ENV = "MEDAEXTRA_DASK"
+"""Environment variable: the Dask scheduler that experiments send their seeds to (unset or empty: none)."""
+
+
+DASK_SCHEMES: tuple[str, ...] = ("tcp", "tls", "ws", "wss", "ucx")
+"""The address schemes :data:`DASK_ENV` accepts (no scheme means ``tcp``, as for Dask itself)."""
+
+
+_ADDRESS = re.compile(r"(?:(?P<scheme>[a-z]+)://)?(?P<host>\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+):(?P<port>[0-9]{1,5})/?")
+
+
+def dask_scheduler(environ: dict[str, str] | None = None) -> str | None:
+    """Where ``MEDAEXTRA_DASK`` sends the seeds of :func:`medaextra.experiments.selforg.run_seeds` and
+    :func:`medaextra.experiments.replicates.walk_seeds` when a call names no scheduler: None (unset or
+    empty: worker processes of this machine), ``"local"`` (a Dask cluster started for the call) or a
+    scheduler's address ``[scheme://]host:port`` (scheme one of :data:`DASK_SCHEMES`), as given.
+
+    Only the form is checked here; whether a scheduler answers there is checked when the seeds are sent
+    (:func:`medaextra.experiments.cluster.connect_scheduler`).
+
+    Raises
+    ------
+    ValueError
+        For another value, naming the variable and the value.
+    """
+    env = os.environ if environ is None else environ
+    raw = env.get(DASK_ENV, "")
+    value = raw.strip()
+    if not value:
+        return None
+    if value.lower() == "local":
+        return "local"
+    match = _ADDRESS.fullmatch(value)
+    if not (match and (match["scheme"] or "tcp") in DASK_SCHEMES and 1 <= int(match["port"]) <= 65535):
+        raise ValueError(f"{DASK_ENV}={raw!r} is invalid: use 'local' or a Dask scheduler address such as "
+                         f"tcp://host:8786 (schemes {', '.join(DASK_SCHEMES)}; unset or empty: worker processes)")
+    return value

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Iterable
+from dataclasses import fields, is_dataclass, replace
 
 MAX_SECONDS: float = 3600.0
 """Longest simulated run any experiment accepts, s (an hour of robot time; the book's longest is 100 s)."""
@@ -162,3 +163,31 @@ def check_seeds(owner: str, seeds, most: int) -> list[int]:
     if not values or len(values) > most:
         raise invalid(owner, "seeds", values, f"1 to {most} integers >= 0")
     return values
+
+
+def replaced(obj, changes, owner: str = "overrides", _prefix: str = ""):
+    """The frozen dataclass ``obj`` with ``(name, value)`` changes; a dotted name reaches into a nested
+    group (``"gate.mode"``, ``"actuation.damper_reference"``). Each level is rebuilt once with
+    :func:`dataclasses.replace` with all its changes together (so fields checked against each other,
+    such as a stiffness and its damping, can change together), and every group checks its new values;
+    of two changes of one name the later wins. An unknown name is a ValueError naming ``owner``, the
+    name and the fields it could have been."""
+    changes = [(str(name), value) for name, value in changes]
+    if not changes:
+        return obj
+    known = {f.name for f in fields(obj)}
+    top: dict = {}
+    nested: dict[str, list] = {}
+    for name, value in changes:
+        head, _, rest = name.partition(".")
+        if head not in known or (rest and not is_dataclass(top.get(head, getattr(obj, head)))):
+            raise invalid(owner, "name", _prefix + name,
+                          f"a field of {type(obj).__name__} ({', '.join(sorted(known))})")
+        if rest:
+            nested.setdefault(head, []).append((rest, value))
+        else:
+            top[head] = value
+            nested.pop(head, None)  # a whole group replaced: earlier changes inside it are gone
+    for head, inner in nested.items():
+        top[head] = replaced(top.get(head, getattr(obj, head)), inner, owner, f"{_prefix}{head}.")
+    return replace(obj, **top)

@@ -6,7 +6,8 @@
   ``kill -9`` of the command leaves no orphan computing for minutes;
 * workers ignore Ctrl-C; the parent turns Ctrl-C (and, through :func:`terminate_on_sigterm`,
   SIGTERM) into :class:`KeyboardInterrupt`, terminates the pool at once and re-raises;
-* ``jobs`` is capped at the cores this process may use (:func:`available_cores`);
+* ``jobs`` defaults to :func:`default_jobs` (``MEDAEXTRA_JOBS``, else the cores) and is capped at the
+  cores this process may use (:func:`available_cores`);
 * the pool is kept for the next call with the same ``jobs`` (a notebook runs dozens of cells of a few
   seeds each: starting workers, importing the package and preparing a controller in them cost about a
   second a call). A failing or interrupted call ends it; :func:`shutdown` ends it on demand, and it ends
@@ -15,7 +16,7 @@
 Results come back in the order of the items, whatever the number of workers.
 
 A script that calls :func:`run_parallel` (or anything built on it, such as
-:func:`medaextra.experiments.selforg.run_seeds` with ``jobs > 1``) at module level, without an
+:func:`medaextra.experiments.selforg.run_seeds`, whose default uses every core) at module level, without an
 ``if __name__ == "__main__":`` guard, would start workers that import the script, start workers, ...
 for ever (``spawn`` runs the main module again in every worker). That is refused with a
 :class:`RuntimeError` saying so: before any worker starts when the script's source shows the unguarded
@@ -35,6 +36,8 @@ import sys
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 
+from medaextra import settings
+
 _PR_SET_PDEATHSIG = 1
 
 
@@ -46,11 +49,27 @@ def available_cores() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def capped_jobs(jobs: int) -> tuple[int, str | None]:
-    """``jobs`` limited to :func:`available_cores`; the second value is a note when it was lowered."""
+def default_jobs() -> int:
+    """Worker processes for a call that asks for none (``jobs=None``): ``MEDAEXTRA_JOBS``
+    (:func:`medaextra.settings.jobs`), else the cores this process may use (:func:`available_cores`).
+
+    Raises
+    ------
+    ValueError
+        ``MEDAEXTRA_JOBS`` is set to something other than a whole number from 1 to 1024.
+    """
+    asked = settings.jobs()
+    return available_cores() if asked is None else asked
+
+
+def capped_jobs(jobs: int | None = None) -> tuple[int, str | None]:
+    """``jobs`` (None: :func:`default_jobs`) limited to :func:`available_cores`; the second value is a note
+    when it was lowered, naming where the number came from (``--jobs`` or ``MEDAEXTRA_JOBS``)."""
+    asked = f"--jobs {jobs}" if jobs is not None else f"{settings.JOBS_ENV}={settings.jobs()}"
+    jobs = default_jobs() if jobs is None else jobs
     cores = available_cores()
     if jobs > cores:
-        return cores, f"--jobs {jobs} lowered to {cores}: this machine gives the process {cores} core(s)"
+        return cores, f"{asked} lowered to {cores}: this machine gives the process {cores} core(s)"
     return jobs, None
 
 
@@ -123,10 +142,11 @@ def _check_not_bootstrapping() -> None:
                            f"({where}) without a guard: {GUARD_HINT}")
 
 
-def run_parallel(fn: Callable, items: Iterable, jobs: int) -> list:
+def run_parallel(fn: Callable, items: Iterable, jobs: int | None = None) -> list:
     """``[fn(item) for item in items]`` on up to ``jobs`` worker processes (in item order).
 
-    ``fn`` must be importable (a module-level function). With ``jobs <= 1`` it runs in this process.
+    ``fn`` must be importable (a module-level function). With ``jobs <= 1`` it runs in this process;
+    ``jobs=None`` is :func:`default_jobs`.
 
     Raises
     ------
@@ -135,7 +155,7 @@ def run_parallel(fn: Callable, items: Iterable, jobs: int) -> list:
         docstring), or a worker process exited unexpectedly (killed, out of memory, or failed to start).
     """
     items = list(items)
-    jobs, _ = capped_jobs(max(1, int(jobs)))
+    jobs, _ = capped_jobs(None if jobs is None else max(1, int(jobs)))
     if jobs == 1 or len(items) <= 1:
         return [fn(item) for item in items]
     _check_not_bootstrapping()

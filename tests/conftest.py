@@ -1,4 +1,4 @@
-"""Shared test set-up: headless matplotlib, repository paths."""
+"""Shared test set-up: headless matplotlib, repository paths, a local Dask cluster."""
 
 import os
 from pathlib import Path
@@ -27,3 +27,13 @@ def _close_figures():
     import matplotlib.pyplot as plt
 
     plt.close("all")
+
+
+@pytest.fixture(scope="session")
+def dask_cluster():
+    """A local Dask cluster of two worker processes of one thread each (for the tests that send seeds to
+    a scheduler)."""
+    import distributed
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address="127.0.0.1:0") as cluster:  # any free port, not 8787
+        yield cluster

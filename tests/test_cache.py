@@ -1,4 +1,5 @@
-"""The result cache cannot lie: keyed by inputs and a code fingerprint, JSON with a checksum, no pickles."""
+"""The result cache cannot lie: keyed by inputs and the fingerprint of the code that computes them, JSON with a
+checksum, no pickles."""
 
 import json
 import pickle
@@ -12,8 +13,14 @@ from medaextra import cache as C
 from medaextra import settings
 from medaextra.experiments import selforg as S
 from medaextra.experiments.results import SeedResult
+from medaextra.imports import closure as closure_of
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def _seed_cache(folder):
+    """The cache as :func:`medaextra.experiments.selforg.run_seeds` keys it: on the closure of its module."""
+    return C.ResultCache(folder, fingerprint=C.closure_fingerprint([S.__name__]))
 
 
 def _copy_repo(tmp_path):
@@ -43,6 +50,49 @@ def test_fingerprint_changes_with_a_package_constant_and_with_shipped_data(tmp_p
     req = repo / "requirements.txt"
     req.write_text(req.read_text().replace("numpy==", "numpy>="))
     assert C.code_fingerprint(repo) not in (before, changed)
+
+
+def _edit(path: Path, text: str | None = None) -> str:
+    """Append a comment to a file (or write ``text`` back); returns what it held before."""
+    before = path.read_text()
+    path.write_text(before + "\n# an edit\n" if text is None else text)
+    return before
+
+
+def test_a_seed_is_keyed_by_the_code_it_runs_not_by_figures_or_chapters(tmp_path):
+    """A self-organization seed's key covers selforg's import closure: the controller, the simulator and the
+    gait analysis it runs (medaextra.experiments.selforg imports analysis.footfalls and analysis.gait), not
+    the figures, the chapters' helpers, analysis.stats or the notebooks."""
+    repo = _copy_repo(tmp_path)
+    shutil.copytree(ROOT / "notebooks", repo / "notebooks", ignore=shutil.ignore_patterns(".*"))
+    inputs = {"params": S.canonical_params(S.Cell(seconds=6.0)), "seed": 1}
+
+    def key(module=S.__name__):
+        fp = C.closure_fingerprint([module], root=repo)
+        return C.ResultCache(tmp_path / "cache", fingerprint=fp).key(S.CACHE_NAMESPACE, inputs)
+
+    before, rows = key(), key("medaextra.experiments.replicates")
+    assert before == _seed_cache(tmp_path / "cache").key(S.CACHE_NAMESPACE, inputs)  # the same files, the same key
+    whole = C.ResultCache(tmp_path / "cache", fingerprint=C.code_fingerprint(repo))
+    assert before != whole.key(S.CACHE_NAMESPACE, inputs)  # not the whole package's fingerprint
+    closure = closure_of([S.__name__])
+    assert {"medaextra.analysis.gait", "medaextra.analysis.footfalls", "medaextra.control.controller"} <= set(closure)
+    assert not {"medaextra.analysis.stats", "medaextra.plots", "medaextra.notebook"} & set(closure)
+    for rel in ("plots/style.py", "plots/selforg.py", "notebook.py", "analysis/stats.py", "cli.py"):
+        _edit(repo / "medaextra" / rel)
+        assert (key(), key("medaextra.experiments.replicates")) == (before, rows), rel
+    _edit(repo / "notebooks" / "09_self_organized_gait.ipynb")
+    assert key() == before
+    for rel in ("control/controller.py", "analysis/gait.py", "sim/world.py", "experiments/__init__.py"):
+        text = _edit(repo / "medaextra" / rel)
+        assert key() != before, rel
+        _edit(repo / "medaextra" / rel, text)
+        assert key() == before, rel
+    text = _edit(repo / "medaextra" / "control" / "controller.py")
+    assert key("medaextra.experiments.replicates") != rows
+    _edit(repo / "medaextra" / "control" / "controller.py", text)
+    (repo / "data" / "derived" / "rbf_corrected.npz").write_bytes(b"other weights")  # not source, still an input
+    assert key() != before
 
 
 def test_a_changed_fingerprint_is_a_miss(tmp_path):
@@ -136,17 +186,19 @@ def fake_runs(monkeypatch):
         return SeedResult.from_json(record(seed))
 
     monkeypatch.setattr(S, "run_seed", fake)
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "1")  # the fake exists in this process only: no workers, no Dask
+    monkeypatch.delenv("MEDAEXTRA_DASK", raising=False)
     return calls
 
 
 def test_run_seeds_reuses_checks_and_recomputes(fake_runs, tmp_path, monkeypatch):
-    p = S.SelforgParams(seconds=6.0)
+    p = S.Cell(seconds=6.0)
     first = S.run_seeds(p, [1, 2, 3], cache_dir=tmp_path)
     assert fake_runs == [1, 2, 3]
     again = S.run_seeds(p, [1, 2, 3], cache_dir=tmp_path)
     assert fake_runs == [1, 2, 3] and again.seeds == first.seeds  # all hits
     # forge seed 2 and copy seed 3's entry into seed 1's slot: both are recomputed, seeds stay right
-    cache = C.ResultCache(tmp_path)
+    cache = _seed_cache(tmp_path)
     cell = S.canonical_params(p)
     e2 = cache.path(S.CACHE_NAMESPACE, {"params": cell, "seed": 2})
     entry = json.loads(e2.read_text())
@@ -159,18 +211,19 @@ def test_run_seeds_reuses_checks_and_recomputes(fake_runs, tmp_path, monkeypatch
     assert fake_runs == [1, 2, 3, 1, 2]
     assert [s.seed for s in res.seeds] == [1, 2, 3] and res.aggregate["mean_speed_bl_s"] == pytest.approx(0.4)
     # another parameter cell and another package are misses
-    S.run_seeds(S.SelforgParams(seconds=6.0, alpha=0.02), [1], cache_dir=tmp_path)
+    S.run_seeds(S.Cell(seconds=6.0, alpha=0.02), [1], cache_dir=tmp_path)
     assert fake_runs[-1] == 1 and len(fake_runs) == 6
-    for module in (C, S):  # another package version: the cache and the workers both report it
-        monkeypatch.setattr(module, "code_fingerprint", lambda: "0" * 64)
+    # other code of the seed's modules: the cache and the workers both report it
+    monkeypatch.setattr(S, "closure_fingerprint", lambda modules: "0" * 64)
     S.run_seeds(p, [3], cache_dir=tmp_path)
     assert fake_runs[-1] == 3 and len(fake_runs) == 7
 
 
 def test_results_computed_on_other_code_are_not_stored(fake_runs, tmp_path, monkeypatch):
     """A worker whose code differs from the caller's (the package changed during the run) is not cached."""
-    monkeypatch.setattr(S, "code_fingerprint", lambda: "1" * 64)
-    p = S.SelforgParams(seconds=6.0)
+    fingerprints = iter(["0" * 64] + ["1" * 64] * 10)  # the caller's first, then the worker's
+    monkeypatch.setattr(S, "closure_fingerprint", lambda modules: next(fingerprints))
+    p = S.Cell(seconds=6.0)
     with pytest.warns(C.CacheWarning, match="not cached"):
         S.run_seeds(p, [1], cache_dir=tmp_path)
     assert not list(tmp_path.rglob("*.json"))
@@ -179,13 +232,25 @@ def test_results_computed_on_other_code_are_not_stored(fake_runs, tmp_path, monk
 def test_sources_changed_after_import_are_refused(monkeypatch):
     import medaextra
 
-    stale = dict(medaextra.SOURCES_AT_IMPORT)
+    original = dict(medaextra.SOURCES_AT_IMPORT)
+    stale = dict(original)
     stale["control/controller.py"] = "0" * 64
     monkeypatch.setattr(medaextra, "SOURCES_AT_IMPORT", stale)
     with pytest.raises(C.StaleCodeError, match="controller.py.*restart"):
         C.code_fingerprint()
     with pytest.raises(C.StaleCodeError):
         C.ResultCache("/tmp/unused-cache")
+    with pytest.raises(C.StaleCodeError, match="controller.py.*restart"):  # inside the seed's closure
+        C.closure_fingerprint([S.__name__])
+    with pytest.raises(C.StaleCodeError):
+        S.run_seeds(S.Cell(seconds=6.0), [1], cache_dir="/tmp/unused-cache")
+    C.closure_fingerprint(["medaextra.plots.style", "medaextra.analysis.stats"])  # outside it: no concern
+    stale = dict(original)
+    del stale["plots/style.py"]  # a source that appeared after the import (here: one that "was not there")
+    monkeypatch.setattr(medaextra, "SOURCES_AT_IMPORT", stale)
+    C.closure_fingerprint([S.__name__])
+    with pytest.raises(C.StaleCodeError, match="style.py"):
+        C.closure_fingerprint(["medaextra.plots.style"])
 
 
 def test_default_cache_dirs_separate_tests_from_the_book(monkeypatch, tmp_path):
@@ -246,9 +311,9 @@ def test_real_entries_weigh_far_less_than_the_bound():
 @pytest.mark.parametrize("changes", [{"speed_bl_s": 99.0}, {"seed": 7}, {"locked": "yes"}, {"duty": [0.5] * 5},
                                      {"alpha_final": None}, {"cycles": -3}, {"phases": [[0.1] * 6, "x"]}])
 def test_an_entry_edited_with_its_checksum_recomputed_is_refused_by_the_schema(fake_runs, tmp_path, changes):
-    p = S.SelforgParams(seconds=6.0)
+    p = S.Cell(seconds=6.0)
     S.run_seeds(p, [1], cache_dir=tmp_path)
-    cache = C.ResultCache(tmp_path)
+    cache = _seed_cache(tmp_path)
     inputs = {"params": S.canonical_params(p), "seed": 1}
     cache.put(S.CACHE_NAMESPACE, inputs, {**record(1), **changes})  # a deliberate edit, checksum and all
     with pytest.warns(C.CacheWarning, match="does not fit the schema"):
@@ -257,8 +322,8 @@ def test_an_entry_edited_with_its_checksum_recomputed_is_refused_by_the_schema(f
 
 
 def test_an_all_null_entry_is_refused(fake_runs, tmp_path):
-    p = S.SelforgParams(seconds=6.0)
-    cache = C.ResultCache(tmp_path)
+    p = S.Cell(seconds=6.0)
+    cache = _seed_cache(tmp_path)
     cache.put(S.CACHE_NAMESPACE, {"params": S.canonical_params(p), "seed": 1}, {k: None for k in record(1)})
     with pytest.warns(C.CacheWarning, match="does not fit the schema"):
         S.run_seeds(p, [1], cache_dir=tmp_path)
@@ -269,7 +334,7 @@ def test_a_cache_that_cannot_be_written_is_an_error_before_any_seed_runs(fake_ru
     blocker = tmp_path / "file"
     blocker.write_text("x")  # root ignores chmod: a path below a regular file cannot be created by anyone
     with pytest.raises(C.CacheError, match=re.escape(str(blocker / "cache"))):
-        S.run_seeds(S.SelforgParams(seconds=6.0), [1, 2], cache_dir=blocker / "cache")
+        S.run_seeds(S.Cell(seconds=6.0), [1, 2], cache_dir=blocker / "cache")
     assert fake_runs == []
 
 
@@ -282,7 +347,7 @@ def test_a_full_disk_keeps_the_results_and_warns(fake_runs, tmp_path, monkeypatc
     C.ResultCache(tmp_path).check_writable()
     monkeypatch.setattr(Path, "write_text", full)
     with pytest.warns(C.CacheWarning, match="disk is full"):
-        res = S.run_seeds(S.SelforgParams(seconds=6.0), [1, 2], cache_dir=tmp_path)
+        res = S.run_seeds(S.Cell(seconds=6.0), [1, 2], cache_dir=tmp_path)
     assert [s.seed for s in res.seeds] == [1, 2] and fake_runs == [1, 2]
     assert not list(tmp_path.rglob("*.json")) and not list(tmp_path.rglob("*.tmp"))
 
@@ -310,6 +375,19 @@ def test_the_fingerprint_hashes_only_the_tracker_files_and_each_file_once(tmp_pa
 
 def test_no_fingerprint_is_computed_without_a_cache(fake_runs, monkeypatch):
     calls = []
-    monkeypatch.setattr(S, "code_fingerprint", lambda: calls.append(1) or "0" * 64)
-    S.run_seeds(S.SelforgParams(seconds=6.0), [1, 2])
+    monkeypatch.setattr(S, "closure_fingerprint", lambda modules: calls.append(1) or "0" * 64)
+    S.run_seeds(S.Cell(seconds=6.0), [1, 2])
     assert calls == []
+
+
+def test_the_fingerprint_command_prints_a_module_s_closure_and_its_files(capsys):
+    from medaextra import cli
+
+    assert cli.main(["fingerprint", "--module", S.__name__, "--files"]) == 0
+    lines = capsys.readouterr().out.split()
+    assert lines[-1] == C.closure_fingerprint([S.__name__]) != C.code_fingerprint()
+    assert any(line.endswith("/medaextra/control/controller.py") for line in lines)
+    assert not any("/medaextra/plots/" in line or line.endswith("/medaextra/notebook.py") for line in lines)
+    assert cli.main(["fingerprint"]) == 0 and capsys.readouterr().out.strip() == C.code_fingerprint()
+    assert cli.main(["fingerprint", "--module", "medaextra.nowhere"]) == 2
+    assert "not a module of medaextra" in capsys.readouterr().err

@@ -94,6 +94,15 @@ def test_robot_check_json(capsys):
     assert list(res["replay_foot_error_mm"]) == ["RF", "RM", "RH", "LF", "LM", "LH"]
 
 
+def test_robot_tick_json(capsys):
+    assert cli.main(["robot", "tick", "--json", "--preset", "thesis", "--seconds", "1", "--repeats", "1"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["preset"] == "thesis" and res["ticks"] == 100
+    assert 0.0 < res["ratio"] < 1.0
+    assert cli.main(["robot", "tick", "--seconds", "0.1"]) == 2
+    assert "--seconds" in capsys.readouterr().err
+
+
 def test_rbf_train_json(capsys):
     assert cli.main(["rbf", "train", "--json", "--preset", "thesis"]) == 0
     res = json.loads(capsys.readouterr().out)["thesis"]

@@ -130,12 +130,29 @@ def test_a_cache_dir_that_is_a_file(tmp_path):
 def test_an_unreachable_dask_scheduler_is_a_clean_error():
 
     with pytest.raises(ValueError, match=r"run_seeds\.scheduler = 'tcp://127\.0\.0\.1:1'"):
-        selforg.run_seeds(selforg.SelforgParams(seconds=6.0), [1], scheduler="tcp://127.0.0.1:1", timeout_s=1.0)
+        selforg.run_seeds(selforg.Cell(seconds=6.0), [1], scheduler="tcp://127.0.0.1:1", timeout_s=1.0)
 
 
 def test_jobs_above_the_cores_are_capped_with_a_note(capsys):
     assert cli.main(["selforg", "--seeds", "1", "--seconds", "6", "--jobs", "64", "--no-cache"]) == 0
     assert "lowered to" in capsys.readouterr().err
+
+
+def test_jobs_default_to_medaextra_jobs_capped_with_a_note_that_names_it(capsys, monkeypatch):
+    monkeypatch.delenv("MEDAEXTRA_DASK", raising=False)
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "64")
+    assert cli.main(["selforg", "--seeds", "1", "--seconds", "6", "--no-cache"]) == 0
+    assert "MEDAEXTRA_JOBS=64 lowered to" in capsys.readouterr().err
+    shown = " ".join(run("selforg", "--help").stdout.split())
+    assert "(default: $MEDAEXTRA_JOBS, else every available core;" in shown and "default: $MEDAEXTRA_DASK" in shown
+
+
+@pytest.mark.parametrize("name,value", [("MEDAEXTRA_JOBS", "abc"), ("MEDAEXTRA_JOBS", "0"),
+                                        ("MEDAEXTRA_JOBS", "2.5"), ("MEDAEXTRA_DASK", "http://host:8786")])
+def test_bad_worker_settings_are_named_before_any_seed(name, value):
+    env = {k: v for k, v in os.environ.items() if k not in ("MEDAEXTRA_JOBS", "MEDAEXTRA_DASK")}
+    refused(run("selforg", "--seeds", "2", "--seconds", LONG, "--no-cache", env={**env, name: value}),
+            f"{name}={value!r} is invalid")
 
 
 # ---- invalid output ------------------------------------------------------------------------

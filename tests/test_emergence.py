@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from medaextra.analysis import footfalls, gait
+from medaextra.control.controller import ADAPTIVE
 from medaextra.control.presets import EMERGENT_ALPHA, EMERGENT_NEIGHBOUR_RATIO
 from medaextra.experiments import emergence as E
 from medaextra.experiments import selforg
@@ -20,7 +21,7 @@ def result(n_good, n=10, speed=0.35, fell=()):
     for i in range(n):
         rec = seed_record(i, GOOD if i < n_good else BAD, speed=speed) | {"fell": i in fell}
         seeds.append(SeedResult.from_json(rec))
-    return SelforgResult(params=selforg.SelforgParams(seconds=12.0), seeds=seeds)
+    return SelforgResult(params=selforg.Cell(seconds=12.0), seeds=seeds)
 
 
 def test_cells_are_the_emergent_preset_with_the_neighbour_gain_scaled_by_alpha():
@@ -28,8 +29,10 @@ def test_cells_are_the_emergent_preset_with_the_neighbour_gain_scaled_by_alpha()
     cp = c.controller_params()
     assert c.preset == "emergent" and cp.mi == 0.15 and cp.alpha == 0.06 and cp.feedback.neighbour_gain == 0.03
     assert dict(c.sim_params().__dict__)["foot_stiffness_n_m"] > 0  # compliant feet come with the preset
-    adaptive = E.cell(alpha=None).controller_params()
-    assert adaptive.alpha is None and adaptive.adaptation == "budget"
+    adaptive = E.cell(alpha=ADAPTIVE).controller_params()
+    assert adaptive.alpha == ADAPTIVE and adaptive.adaptation == "budget"
+    with pytest.raises(ValueError, match="None does not mean adaptive"):
+        E.cell(alpha=None)
     assert adaptive.feedback.neighbour_gain == pytest.approx(EMERGENT_ALPHA * EMERGENT_NEIGHBOUR_RATIO)
     control = E.cell(alpha=0.0).controller_params()
     assert control.feedback.neighbour_gain == 0 and control.gate.mode == "none"
@@ -67,3 +70,47 @@ def test_target_rows_report_the_distance():
     assert E.target("y", 3.0, 5.0, larger_is_better=False)["distance"] == 0.0
     missing = E.target("z", None, 5.0, larger_is_better=False)
     assert missing["met"] is False and missing["distance"] is None and missing["required"] == "≤ 5"
+
+
+def test_the_chapters_tables_from_its_cells():
+    scan = {(0.01, 0.0): result(3), (0.01, 1.0): result(5), (0.03, 0.0): result(7), (0.03, 1.0): result(9, speed=0.5)}
+    assert E.nearest(scan, (0.028, 0.1)) == (0.03, 0.0)
+    maps = E.heat_maps(scan)
+    assert list(maps) == list(E.HEAT_MEASURES)
+    assert maps["locked on the shared pattern (the criterion)"].loc[0.03, 1.0] == pytest.approx(E.score(scan[(0.03, 1.0)]))
+    coupled, control = {0.1: result(8), 0.15: result(6)}, {0.1: result(2), 0.15: result(1)}
+    t = E.mi_table(coupled, control)
+    assert list(t.index) == ["emergent, MI 0.1", "alpha = 0 control, MI 0.1", "emergent, MI 0.15", "alpha = 0 control, MI 0.15"]
+    assert t.loc["emergent, MI 0.1", "locked on it"] == pytest.approx(coupled[0.1].locked_in_cluster("measured"))
+    row = E.adaptive_row(coupled[0.1])
+    assert row["locked on the shared pattern"] == E.score(coupled[0.1]) and row["in it"] == E.class_share(coupled[0.1])[1]
+    robust = E.robustness_table(result(7), {"friction 0.3": result(4, fell=(9,))}, np.array(TRIPOD))
+    assert list(robust.index) == ["level floor (reference)", "friction 0.3"]
+    assert robust.loc["friction 0.3", "falls"] == 1 and robust.loc["level floor (reference)", "keeps the pattern"] == pytest.approx(0.7)
+
+
+def test_the_tripod_offsets_and_antiphase_of_a_pattern():
+    assert np.allclose(E.tripod_offsets(np.array(TRIPOD)), 0.0)
+    off = E.tripod_offsets(np.mod(np.array(TRIPOD) + np.array([0.3, 0, 0, -0.2, 0, 0]), 1.0))
+    assert off[0] == pytest.approx(0.3) and off[3] == pytest.approx(-0.2)
+    assert np.allclose(E.antiphase_errors(np.array(TRIPOD)), 0.0)  # a tripod keeps every pair in antiphase
+    assert E.antiphase_errors(np.zeros(6)) == [0.5] * 5 and E.tripod_offsets(None) is None
+
+
+def test_targets_are_data_and_the_table_says_the_distance():
+    names = [name for name, _, _ in E.TARGETS]
+    assert len(names) == len(set(names)) == 15
+    t = E.target_table({"speed at the operating point [BL/s]": 0.3, "falls (all cells above)": 0})
+    assert list(t.index) == ["speed at the operating point [BL/s]", "falls (all cells above)"]  # in TARGETS order
+    assert t.loc["speed at the operating point [BL/s]", "distance"] == pytest.approx(E.TARGET_SPEED_BL_S - 0.3)
+    assert bool(t.loc["falls (all cells above)", "met"])
+    with pytest.raises(ValueError, match="target_table.measured"):
+        E.target_table({"world peace": 1.0})
+    here, control = result(8), result(2)
+    robust = E.robustness_table(here, {"knock LF half a cycle": result(5), "friction 0.3": result(4)}, np.array(TRIPOD))
+    m = E.measured_targets(here, control, {0.1: E.class_share(here)}, np.array([0.7, 0.6]), 1.2, 0, {0.1: here},
+                           3.0, None, robust)
+    assert set(m) == set(names)  # every target measured (these synthetic seeds have no clean shares: None)
+    assert m["clean footfalls: worst leg's share of one-swing cycles"] is None
+    assert m["robust: worst share keeping the pattern"] == pytest.approx(0.4)  # the knock has its own target
+    assert m["duty factor falls with MI (1 = yes)"] == 1.0 and m["middle leg disabled: median cycles to relock"] is None

@@ -22,16 +22,16 @@ def test_params_map_to_the_emergent_preset_and_reject_bad_values():
 @pytest.mark.slow
 def test_the_widget_callback_runs_a_walk(monkeypatch):
     monkeypatch.setenv("MEDAEXTRA_FAST", "1")
-    ui = X.Explorer(X.ExploreParams(seconds=5.0, seed=2))
+    ui = X.Explorer(X.ExploreParams(seconds=6.0, seed=2))
     ui.mi.value, ui.alpha.value = 0.12, 0.02
     result = ui.run()
     assert result is ui.last and result.params.mi == pytest.approx(0.12) and result.params.alpha == pytest.approx(0.02)
-    assert result.trace.t[-1] == pytest.approx(5.0, abs=0.011)
+    assert result.trace.t[-1] == pytest.approx(6.0, abs=0.011)
     assert result.clip.html.startswith("<video") and result.clip.size_bytes > 0
     assert "BL/s" in result.summary()
     gait_fig, phase_fig = X.figures(result)
     assert len(gait_fig.axes) >= 2 and phase_fig.axes[0].get_ylim() == (0, 1)
-    ui.seconds.value = 4.0
+    ui.seconds.value = 6.0
     ui.mi.value = 0.2
     ui.alpha.value = 0.1
-    assert ui.params().seconds == 4.0
+    assert ui.params().seconds == 6.0

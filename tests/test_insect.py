@@ -47,3 +47,13 @@ def test_measurement_contains_and_validation():
         insect.Measurement(mean=1.0, sd=-1.0, unit="mm")
     with pytest.raises(ValueError, match=r"Measurement\.mean = nan"):
         insect.Measurement(mean=math.nan, sd=0.0, unit="mm")
+
+
+def test_with_spread_prints_mean_and_sd_as_the_thesis_does():
+    body = insect.body_table()
+    shown = insect.with_spread(body, length_digits=1, mass_digits=2)
+    assert list(shown.columns) == ["length [mm]", "mass [mg]"] and shown.index.equals(body.index)
+    part = body.index[0]
+    assert shown.loc[part, "length [mm]"] == f"{body.loc[part, 'length_mm']:.1f} ± {body.loc[part, 'length_sd_mm']:.1f}"
+    assert shown.loc[part, "mass [mg]"] == f"{body.loc[part, 'mass_mg']:.2f} ± {body.loc[part, 'mass_sd_mg']:.2f}"
+    assert len(insect.with_spread(insect.leg_table())) == len(insect.leg_table())

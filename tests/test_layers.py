@@ -1,23 +1,26 @@
 """The package's folders are its data flow: lower layers never import upper ones, and nothing imports in a circle.
 
-Layers, from the bottom: base helpers (``legs``, ``validation``, ``paths``, ``settings``, ``cache``,
-``workers``) < ``data`` < ``body`` < ``control`` | ``sim`` (peers: neither imports the other) <
-``analysis`` < ``experiments`` < ``plots`` < ``cli``, ``commands`` and ``notebook``. Imports inside functions count.
+Layers, from the bottom: base helpers (``legs``, ``validation``, ``paths``, ``settings``, ``imports``,
+``fingerprint``, ``cache``, ``workers``) < ``data`` < ``body`` < ``control`` | ``sim`` (peers: neither
+imports the other) < ``analysis`` < ``experiments`` < ``plots`` < ``cli``, ``commands``, ``notebook`` and
+``bookcache``. Imports inside functions count. The import graph is the package's own
+(:mod:`medaextra.imports`, which the result fingerprints use too).
 """
 
 from __future__ import annotations
 
-import ast
 from pathlib import Path
 
 import pytest
 
+from medaextra.imports import graph, module_name
+
 PACKAGE = Path(__file__).resolve().parent.parent / "medaextra"
 
 LAYERS: dict[str, int] = {
-    "": 0, "legs": 0, "validation": 0, "paths": 0, "settings": 0, "cache": 0, "workers": 0,
-    "data": 1, "body": 2, "control": 3, "sim": 3, "analysis": 4, "experiments": 5, "plots": 6,
-    "cli": 7, "commands": 7, "notebook": 7, "explore": 8, "__main__": 9,
+    "": 0, "legs": 0, "validation": 0, "paths": 0, "settings": 0, "imports": 0, "fingerprint": 0, "cache": 0,
+    "workers": 0, "data": 1, "body": 2, "control": 3, "sim": 3, "analysis": 4, "experiments": 5, "plots": 6,
+    "cli": 7, "commands": 7, "notebook": 7, "bookcache": 7, "explore": 8, "__main__": 9,
 }
 """Layer of each top-level module or subpackage ("" is the package's own ``__init__``)."""
 PEERS: set[frozenset[str]] = {frozenset({"control", "sim"})}
@@ -27,48 +30,10 @@ LAZY_IMPORTS_ALLOWED: set[str] = {"medaextra.cli", "medaextra.commands"}
 """Modules that may import the package inside functions (the command line, for a fast ``--help``)."""
 
 
-def module_name(path: Path, package: Path) -> str:
-    parts = list(path.relative_to(package.parent).with_suffix("").parts)
-    if parts[-1] == "__init__":
-        parts = parts[:-1]
-    return ".".join(parts)
-
-
 def unit(module: str) -> str:
     """The layering unit of ``medaextra.x.y``: ``x`` (or "" for the package itself)."""
     parts = module.split(".")
     return parts[1] if len(parts) > 1 else ""
-
-
-def imports(path: Path, package: Path) -> list[tuple[str, int, bool]]:
-    """(imported medaextra module, line, inside a function) for every import in the file."""
-    name = module_name(path, package)
-    tree = ast.parse(path.read_text(), filename=str(path))
-    top = {id(n) for n in tree.body}
-    out = []
-    for node in ast.walk(tree):
-        nested = id(node) not in top
-        if isinstance(node, ast.Import):
-            out += [(a.name, node.lineno, nested) for a in node.names if a.name.split(".")[0] == package.name]
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:  # relative import: resolve against this module's package
-                base = name.split(".")[: len(name.split(".")) - node.level + (path.name == "__init__.py")]
-                mod = ".".join(base + ([node.module] if node.module else []))
-            else:
-                mod = node.module or ""
-            if mod.split(".")[0] != package.name:
-                continue
-            for a in node.names:  # "from medaextra.data import kiel" imports the module medaextra.data.kiel
-                sub = f"{mod}.{a.name}"
-                out.append((sub if (package.parent / Path(*sub.split("."))).with_suffix(".py").exists()
-                            or (package.parent / Path(*sub.split(".")) / "__init__.py").exists() else mod,
-                            node.lineno, nested))
-    return out
-
-
-def graph(package: Path) -> dict[str, list[tuple[str, int, bool]]]:
-    return {module_name(p, package): imports(p, package) for p in sorted(package.rglob("*.py"))
-            if "__pycache__" not in p.parts}
 
 
 def layering_violations(package: Path, layers: dict[str, int] = LAYERS, peers=PEERS) -> list[str]:

@@ -101,3 +101,26 @@ def test_shared_budget_gain_settles_where_the_legs_mean_error_meets_the_budget()
     for _ in range(200_000):
         e_bar, alpha = budget_step(e_bar, alpha, e0 + k * alpha, per_leg, 0.01)
     np.testing.assert_allclose(alpha, (p.budget - e0) / k, atol=1e-6)  # the legs' gains spread apart
+
+
+def test_dual_rate_response_approaches_the_fixed_point():
+    from medaextra.control.learning import dual_rate_response
+
+    p = DualRateParams()
+    hist = dual_rate_response(p, ticks=3000)
+    assert hist.shape == (3000, 2)
+    assert hist[0, 0] == pytest.approx(p.b_fast) and hist[0, 1] == pytest.approx(p.b_slow)
+    assert hist[-1].sum() == pytest.approx(p.fixed_point(1.0), abs=0.01)
+    np.testing.assert_allclose(dual_rate_response(p, ticks=10, error=2.0), 2 * dual_rate_response(p, ticks=10))
+
+
+def test_near_fixed_point_of_each_error():
+    import pandas as pd
+
+    from medaextra.control.learning import near_fixed_point
+
+    p = DualRateParams()
+    error = pd.Series([1.0, 2.0, 1.0])
+    alpha = pd.Series([p.fixed_point(1.0), 1.3 * p.fixed_point(2.0), 2 * p.fixed_point(1.0)])
+    assert list(near_fixed_point(alpha, error, p)) == [True, True, False]
+    assert bool(near_fixed_point(0.21, 1.0, p)) and not near_fixed_point(0.21, 1.0, p, rtol=0.0, atol=0.0)

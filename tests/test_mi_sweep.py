@@ -53,3 +53,20 @@ def test_network_phase_maps_centres_to_their_samples():
     np.testing.assert_allclose(ph[:, 0], np.arange(40) / 40, atol=1e-12)
     mid = (c[3] + c[4]) / 2
     assert 3 / 40 < E.network_phase(np.broadcast_to(mid, (6, 2)), centers)[0] < 4 / 40
+
+
+def test_sweep_summaries_per_mi(short_thesis):
+    sw = short_thesis
+    r = sw.runs[1]
+    assert sw.median_mm(1) == pytest.approx(np.median(r.error_mm[r.settle_ticks:, :3]))
+    assert sw.rms_mm(-1, "foot") == pytest.approx(r.rmse_mm[:3].mean())
+    assert sw.rms_mm(-1, "command") == pytest.approx(r.command_rmse_mm[:3].mean())
+    assert sw.index_of(0.3) == 1
+    with pytest.raises(ValueError, match="kind"):
+        sw.rms_mm(0, "servo")
+    with pytest.raises(ValueError, match=r"one of \[0.1, 0.3\]"):
+        sw.index_of(0.2)
+    table = E.sweep_table({"a": sw, "b": sw})
+    assert list(table.index) == [("a", 0.1), ("a", 0.3), ("b", 0.1), ("b", 0.3)]
+    assert table.loc[("a", 0.3), "RF RMSE [mm]"] == r.rmse_mm[0]
+    assert table.loc[("b", 0.1), "period [s]"] == sw.runs[0].period_s

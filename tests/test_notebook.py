@@ -89,3 +89,58 @@ def test_refresh_names_a_file_that_is_no_notebook(tmp_path, text):
     with pytest.raises(ValueError, match=f"{nb}: not a Jupyter notebook"):
         notebook.refresh_reference_outputs(nb)
     assert nb.read_text() == text
+
+
+def test_joined_and_span_format_numbers_for_prose():
+    import numpy as np
+
+    from medaextra.notebook import joined, span
+    assert joined([1.234, 4.5], ".1f") == "1.2 / 4.5"
+    assert joined(np.array([30.0, 0.0, -40.0]), "+.0f") == "+30 / +0 / -40"
+    assert joined([3, 4], "d", sep=", ") == "3, 4"
+    assert span([0.2, 0.15, 0.31], ".2f") == "0.15-0.31"
+    assert span(np.array([0.5, 0.25]), ".0%", "–") == "25%–50%"
+
+
+def test_glue_fields_glues_a_record_by_name(monkeypatch):
+    import numpy as np
+
+    from medaextra import notebook
+    glued = []
+    monkeypatch.setattr(notebook, "glue", lambda name, value, fmt=None: glued.append((name, value, fmt)))
+    notebook.glue_fields({"a": 1.25, "legs": np.array([1.0, 2.0]), "text": "as is", "unused": 3},
+                         {"a": ".1f", "legs": ".1f", "text": None})
+    assert glued == [("a", 1.25, ".1f"), ("legs", "1.0 / 2.0", None), ("text", "as is", None)]
+
+    class Result:
+        tau = 2.0
+    glued.clear()
+    notebook.glue_fields(Result(), {"tau": "g"})
+    assert glued == [("tau", 2.0, "g")]
+
+
+def test_readable_headers_name_the_unit():
+    import pandas as pd
+
+    from medaextra.notebook import readable, readable_name
+    assert readable_name("forward_speed_m_s") == "forward speed [m/s]"
+    assert readable_name("speed_bl_s") == "speed [BL/s]"
+    assert readable_name("max_static_torque_nm") == "max static torque [N m]"
+    assert readable_name("physics_dt_ms") == "physics dt [ms]"
+    assert readable_name("on_floor_fraction") == "on floor fraction"
+    assert readable_name("fell") == "fell" and readable_name("_m") == " m"
+    frame = readable(pd.DataFrame({"distance_m": [1.0], "fell": [False]}))
+    assert list(frame.columns) == ["distance [m]", "fell"]
+
+
+def test_embed_video_passes_the_recorder_its_arguments(monkeypatch):
+    import numpy as np
+
+    from medaextra import notebook
+    from medaextra.plots.video import encode
+
+    def recorder(frames, path, fps):
+        return encode([np.zeros((32, 48, 3), np.uint8)] * frames, path, fps=fps), frames
+
+    clip = notebook.embed_video(recorder, 3, fps=5)
+    assert clip.size_bytes > 0 and clip.result[1] == 3

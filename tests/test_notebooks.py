@@ -3,6 +3,7 @@
 nbval itself runs over ``notebooks/`` (``make nbval``); this module checks the committed files.
 """
 
+import ast
 import json
 import re
 from pathlib import Path
@@ -150,3 +151,108 @@ def test_a_failing_chapter_does_not_stop_the_book():
     assert execute["raise_on_error"] is False and execute["allow_errors"] is False and execute["show_tb"] is True
     makefile = (ROOT / "Makefile").read_text()
     assert makefile.count("-n -W --keep-going") == 2
+
+
+# ---- thin chapters: a chapter narrates, calls the package, glues and plots --------------------------------
+
+MAX_CODE_LINES: int = 100
+"""Lines of code a chapter may have, all its code cells together but its closing ``check_claims()``."""
+THIN_RULES: tuple[str, ...] = ("functions", "setup_hidden", "line_lists", "code_lines", "fits_column")
+"""The rules of a thin chapter: ``functions`` no ``def`` or ``lambda`` in a code cell (a helper belongs in
+the package, with a docstring and a test); ``setup_hidden`` the setup cell (imports, constants) tagged
+``hide-input``; ``line_lists`` every cell's source stored as a list of lines, as nbformat writes it;
+``code_lines`` at most :data:`MAX_CODE_LINES` lines of code; ``fits_column`` every table and figure fits
+the page's content column (checked on the built book, tests/test_book_browser.py)."""
+
+NOT_YET_THIN: dict[str, dict[str, int | bool]] = {
+    "09_self_organized_gait.ipynb": {"code_lines": 264, "fits_column": True},
+    "10_emergence.ipynb": {"code_lines": 224, "fits_column": True},
+}
+"""A ratchet, to be emptied: the rules the two chapters still being thinned break, per chapter. A number is
+a ceiling (``functions``: def and lambda nodes, ``line_lists``: cells not stored as lists of lines,
+``code_lines``: lines; here each chapter's count after its first thinning), so the chapter may only get
+thinner: lower it as the chapter thins. ``True`` excuses the rule (``fits_column``: checked on the built
+book by tests/test_book_browser.py). An exception that is no longer needed fails its test, so the dict
+cannot go stale: remove the entry when the chapter meets the rule."""
+
+
+def code_cells(nb: dict) -> list[str]:
+    """The sources of a notebook's code cells, without its closing ``check_claims()`` cell."""
+    code = ["".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code"]
+    return code[:-1] if code and code[-1].startswith("check_claims()") else code
+
+
+def functions_defined(source: str) -> list[str]:
+    """``def`` and ``lambda`` in a code cell's source (IPython ``%`` and ``!`` lines dropped), each as
+    "def name" or "lambda" with its line."""
+    python = "\n".join("" if line.lstrip().startswith(("%", "!")) else line for line in source.splitlines())
+    return [f"def {node.name} (line {node.lineno})" if not isinstance(node, ast.Lambda) else f"lambda (line {node.lineno})"
+            for node in ast.walk(ast.parse(python))
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))]
+
+
+def is_line_list(source) -> bool:
+    """Whether a cell's stored source is a list of lines as nbformat writes it: each ending in its one
+    newline, but the last, which has none (a one-line cell is a list of one)."""
+    return (isinstance(source, list) and all(isinstance(line, str) and "\n" not in line[:-1] for line in source)
+            and all(line.endswith("\n") for line in source[:-1]) and not (source and source[-1].endswith("\n")))
+
+
+def thin_violations(nb: dict) -> dict[str, int]:
+    """How far a notebook (its raw JSON) breaks each rule of :data:`THIN_RULES` that its file shows (all but
+    ``fits_column``): the count of offending nodes, cells or lines, 0 where it meets the rule."""
+    code = code_cells(nb)
+    first = next((c for c in nb["cells"] if c["cell_type"] == "code"), None)
+    lines = sum(len(c.splitlines()) for c in code)
+    return {
+        "functions": sum(len(functions_defined(c)) for c in code),
+        "setup_hidden": int(first is None or "hide-input" not in first.get("metadata", {}).get("tags", [])),
+        "line_lists": sum(not is_line_list(c["source"]) for c in nb["cells"]),
+        "code_lines": lines if lines > MAX_CODE_LINES else 0,
+    }
+
+
+def test_thin_chapter_rules_are_checked_as_documented():
+    nb = {"cells": [
+        {"cell_type": "code", "source": ["%matplotlib inline\n", "x = 1"], "metadata": {}},
+        {"cell_type": "markdown", "source": "# one string\nwith a newline", "metadata": {}},
+        {"cell_type": "code", "source": ["def f():\n", "    return lambda: 1\n", "!ls"], "metadata": {}},
+        {"cell_type": "code", "source": ["check_claims()"], "metadata": {}},
+    ]}
+    assert thin_violations(nb) == {"functions": 2, "setup_hidden": 1, "line_lists": 1, "code_lines": 0}
+    assert functions_defined(nb["cells"][2]["source"][0] + nb["cells"][2]["source"][1]) == ["def f (line 1)", "lambda (line 2)"]
+    assert not is_line_list(["a\n", "b\n"]) and not is_line_list(["a\nb"]) and is_line_list([]) and is_line_list(["a"])
+    nb["cells"][0]["metadata"]["tags"] = ["hide-input"]
+    nb["cells"][0]["source"] = ["x = 1\n"] * (MAX_CODE_LINES - 4) + ["x = 1"]  # and 3 lines in cell 2
+    assert thin_violations(nb) == {"functions": 2, "setup_hidden": 0, "line_lists": 1, "code_lines": 0}
+    nb["cells"][0]["source"][-1] += "\n"
+    nb["cells"][0]["source"] += ["y = 2"]
+    assert thin_violations(nb)["code_lines"] == MAX_CODE_LINES + 1  # check_claims() is not counted
+
+
+def test_not_yet_thin_names_only_chapters_and_rules_that_exist():
+    names = {p.name for p in NOTEBOOKS}
+    for name, rules in NOT_YET_THIN.items():
+        assert name in names, f"NOT_YET_THIN: no notebook {name}"
+        assert set(rules) <= set(THIN_RULES), f"NOT_YET_THIN[{name!r}]: unknown rules {set(rules) - set(THIN_RULES)}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_every_chapter_is_thin(path):
+    """Each chapter narrates, calls, glues and plots (:data:`THIN_RULES`), but for what :data:`NOT_YET_THIN`
+    still excuses, within its ceiling; an excuse that is no longer needed fails."""
+    nb = load(path)
+    excused = NOT_YET_THIN.get(path.name, {})
+    problems = []
+    for rule, found in thin_violations(nb).items():
+        allowed = excused.get(rule)
+        if allowed is None:
+            if found:
+                problems.append(f"{rule}: {found}")
+        elif not found:
+            problems.append(f"{rule}: met now; remove it from NOT_YET_THIN[{path.name!r}]")
+        elif allowed is not True and found > allowed:
+            problems.append(f"{rule}: {found}, more than the {allowed} NOT_YET_THIN[{path.name!r}] allows")
+    if "functions" not in excused:
+        problems += [f"functions: cell {i}: {f}" for i, c in enumerate(code_cells(nb)) for f in functions_defined(c)]
+    assert not problems, f"{path.name} is not thin: " + "; ".join(problems)

@@ -51,7 +51,9 @@ def test_encode_writes_a_decodable_deterministic_video_atomically(tmp_path):
     with pytest.raises(OutputError, match="already exists"):
         V.encode(frames, a, fps=10, overwrite=False)  # an existing file is kept
     assert a.read_bytes() == b.read_bytes()
-    html = V.video_html(a)
+    from medaextra.notebook import video_html
+
+    html = video_html(a)
     assert html.startswith("<video") and "data:video/mp4;base64," in html
 
 

@@ -31,3 +31,26 @@ def test_gait_diagram_takes_the_commanded_row_from_the_named_record():
 
     with pytest.raises(ValueError, match="commanded_from"):
         W.plot_gait({"a": a}, [(0.5, 2.0)], commanded_from="z")
+
+
+def test_tables_beside_the_walk_figures():
+    a, b = make_trace(m=400), make_trace(m=400, yaw_rate=0.1)
+    table = W.metrics_table({("x", "fixed 0.1"): a, "plain": b})
+    assert list(table.index) == ["x, fixed 0.1", "plain"] and list(table.columns) == list(W.METRICS_SHOWN.values())
+    assert table.loc["plain", "turn [deg]"] == b.metrics()["heading_change_deg"]
+    alpha = W.alpha_table(a)
+    assert list(alpha.index) == ["RF", "RM", "RH", "LF", "LM", "LH"]
+    assert alpha.loc["RF", "10 s original"] == W.reference.ORIGINAL_ALPHA["RF"][0]
+    assert alpha.loc["RF", "62.7 s here"] == a["alpha"][-1, 0]  # past the walk's end: its last tick
+    contact = W.contact_table({("x", "y"): a})
+    assert list(contact.index)[0] == "x, y" and len(contact) == 1 + len(W.reference.ORIGINAL_CONTACT_FRACTION)
+    assert W.ORIGINAL_ALPHA_SERIES["t"][-1] == 62.7 and len(W.ORIGINAL_ALPHA_SERIES["LH"]) == 5
+
+
+def test_full_width_figures_fit_the_column():
+    from medaextra.plots.style import FULL_WIDTH_IN, column_width
+
+    assert column_width(2, 3.6) == 7.2 and column_width(3, 3.6) == FULL_WIDTH_IN
+    rec = make_trace(m=400)
+    assert W.plot_gait({"a": rec}, [(0.5, 1.0), (1.0, 1.5), (1.5, 2.0)]).get_size_inches()[0] <= FULL_WIDTH_IN
+    assert W.plot_alpha({"a": rec}).get_size_inches()[0] <= FULL_WIDTH_IN

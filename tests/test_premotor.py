@@ -127,3 +127,4 @@ def test_params_and_metadata_are_checked_when_the_network_is_made():
                                   ("metadata", {1: "x"}, "string keys")):
         with pytest.raises(ValueError, match=f"PremotorNetwork.{field} = .*{allowed}"):
             dataclasses.replace(net, **{field: value})
+

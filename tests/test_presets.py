@@ -53,3 +53,48 @@ def test_the_neighbour_gain_reads_the_same_in_the_preset_the_study_and_the_explo
         assert E.cell(alpha=a).controller_params().feedback.neighbour_gain == g
         assert ExploreParams(alpha=a).controller_params().feedback.neighbour_gain == g
     assert P.neighbour_gain_for(0.03, 1.0) == 0.03
+
+
+def test_a_preset_is_its_base_plus_named_changes():
+    """Every entry's changes, applied on its base's parameters one by one, give the preset; a preset
+    differs from its base only in the fields it names."""
+    from dataclasses import fields
+
+    from medaextra.control.controller import ADAPTIVE
+
+    for name, entry in P.REGISTRY.items():
+        params = P.preset(name)
+        if entry.base is None:
+            assert params == ControllerParams() and params.alpha == ADAPTIVE
+            continue
+        base = P.preset(entry.base)
+        changed = {f.name for f in fields(ControllerParams) if getattr(params, f.name) != getattr(base, f.name)}
+        named = {change[0].split(".")[0] for change in entry.controller}
+        if entry.neighbour_ratio is not None:
+            named.add("feedback")  # the neighbour gain follows alpha
+        assert changed <= named, (name, changed - named)
+    assert P.sim_changes("thesis") == () and P.sim_changes("selforg") == P.COMPLIANT_JOINTS
+    assert P.sim_changes("emergent") == P.COMPLIANT_JOINTS + P.SOFT_FEET
+
+
+def test_alpha_left_out_is_the_presets_own_and_adaptive_is_named():
+    from medaextra.control.controller import ADAPTIVE
+
+    assert P.preset("thesis").alpha == ADAPTIVE and P.preset("corrected", None).alpha == ADAPTIVE
+    assert P.preset("selforg").alpha == P.SELFORG_ALPHA and P.preset("emergent").alpha == P.EMERGENT_ALPHA
+    adaptive = P.preset("emergent", ADAPTIVE)
+    assert adaptive.adaptive and adaptive.adaptation == "budget"
+    # an adaptive emergent cell keeps the neighbour gain of the preset's own alpha
+    assert adaptive.feedback.neighbour_gain == P.neighbour_gain_for(P.EMERGENT_ALPHA)
+    assert not P.preset("selforg").adaptive and P.preset("selforg", ADAPTIVE).adaptation == "dual-rate"
+    for bad in ("sometimes", -0.1, float("nan")):
+        with pytest.raises(ValueError, match="alpha"):
+            P.preset("selforg", bad)
+    with pytest.raises(ValueError, match="None does not mean adaptive"):
+        ControllerParams(alpha=None)
+
+
+def test_the_neighbour_rule_overrides():
+    p = P.with_overrides(P.preset("selforg"), P.neighbour_rule(0.01))
+    assert p.feedback.rule == "neighbour" and p.feedback.neighbour_gain == 0.01
+    assert P.neighbour_rule(0.02, "tegotae") == (("feedback.rule", "tegotae"), ("feedback.neighbour_gain", 0.02))

@@ -1,5 +1,7 @@
 """One controller on many seeds: a row per seed, the same on any number of workers, cached."""
 
+import json
+
 import pytest
 
 from medaextra.control import presets
@@ -26,3 +28,58 @@ def test_rows_per_seed_on_one_and_two_workers_and_from_the_cache(tmp_path):
 def test_bad_seeds_are_refused(seeds):
     with pytest.raises(ValueError, match="walk_seeds"):
         R.walk_seeds(presets.preset("corrected", alpha=0.1), seeds, seconds=1.0)
+
+
+def _computed(cluster) -> int:
+    """Tasks of walk_seeds' per-seed function (``_one``) that the cluster's scheduler saw finish."""
+    return sum(prefix.state_counts["memory"] for name, prefix in cluster.scheduler.task_prefixes.items()
+               if name.strip("_") == "one")
+
+
+@pytest.mark.slow
+def test_a_dask_cluster_of_two_workers_gives_the_rows_of_one_and_of_two_processes(dask_cluster, monkeypatch):
+    from medaextra.experiments import cluster
+
+    p = presets.preset("corrected", alpha=0.1)
+    monkeypatch.delenv("MEDAEXTRA_DASK", raising=False)
+    one = R.walk_seeds(p, [1, 2], seconds=4.0, jobs=1)  # a short walk, past the feedback onset (3 s)
+    two = R.walk_seeds(p, [2, 1], seconds=4.0, jobs=2)
+    explicit = R.walk_seeds(p, [1, 2], seconds=4.0, scheduler=dask_cluster.scheduler_address)
+    before = _computed(dask_cluster)
+    monkeypatch.setenv("MEDAEXTRA_DASK", dask_cluster.scheduler_address)  # no scheduler named: the variable's
+    monkeypatch.setattr(cluster, "run_parallel", lambda *a, **k: pytest.fail("the seeds ran on worker processes"))
+    from_env = R.walk_seeds(p, [1, 2], seconds=4.0)
+    assert _computed(dask_cluster) == before + 2 and before >= 2
+    rows = [json.dumps(f.to_dict(orient="index")) for f in (one, two, explicit, from_env)]  # NaN as NaN
+    assert rows[0] == rows[1] == rows[2] == rows[3] and one.loc[1, "distance_m"] != one.loc[2, "distance_m"]
+    assert all(f.equals(one) for f in (two, explicit, from_env))
+
+
+def test_jobs_default_to_medaextra_jobs_else_the_cores(monkeypatch):
+    from medaextra import workers
+
+    class Started(Exception):
+        pass
+
+    sizes = []
+
+    def pool(jobs):  # stands in for the pool: records its size, starts nothing
+        sizes.append(jobs)
+        raise Started
+
+    monkeypatch.setattr(workers, "_pool", pool)
+    monkeypatch.setattr(workers, "available_cores", lambda: 4)
+    monkeypatch.delenv("MEDAEXTRA_DASK", raising=False)
+    monkeypatch.delenv("MEDAEXTRA_JOBS", raising=False)
+    p = presets.preset("corrected", alpha=0.1)
+    with pytest.raises(Started):
+        R.walk_seeds(p, [1, 2, 3, 4, 5], seconds=4.0)
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "3")
+    with pytest.raises(Started):
+        R.walk_seeds(p, [1, 2, 3, 4, 5], seconds=4.0)
+    assert sizes == [4, 3]
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "0")
+    with pytest.raises(ValueError, match="MEDAEXTRA_JOBS='0' is invalid"):
+        R.walk_seeds(p, [1, 2], seconds=4.0)
+    with pytest.raises(ValueError, match=r"walk_seeds\.jobs = 0 is invalid"):
+        R.walk_seeds(p, [1, 2], seconds=4.0, jobs=0)

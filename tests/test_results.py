@@ -22,7 +22,7 @@ def seed_record(seed, contact, heading=0.0, speed=0.3):
 
 @pytest.fixture(scope="module")
 def real():
-    return selforg.run_seed(selforg.SelforgParams(seconds=6.0), 2)
+    return selforg.run_seed(selforg.Cell(seconds=6.0), 2)
 
 
 def test_a_seed_round_trips_through_json(real):
@@ -34,7 +34,7 @@ def test_a_seed_round_trips_through_json(real):
     assert real.view("measured") is real.measured and len(real.alpha_final) == 6
     for key in ("clean_share", "contact_duty_factor", "commanded_duty_factor"):
         assert len(flat[key]) == 6 and all(0.0 <= v <= 1.0 for v in flat[key]), key
-    row = SelforgResult(params=selforg.SelforgParams(seconds=6.0), seeds=[real]).to_json()["seeds"][0]
+    row = SelforgResult(params=selforg.Cell(seconds=6.0), seeds=[real]).to_json()["seeds"][0]
     assert row["contact_duty_factor"] == flat["contact_duty_factor"] and "clean_share" in row
 
 
@@ -56,7 +56,7 @@ def test_footfall_summary_of_known_seeds():
 def test_agreement_and_the_table_row_of_known_seeds():
     good = footfalls.synthetic_contact(TRIPOD, 0.45, 0.6, 12.0)
     bad = footfalls.synthetic_contact(TRIPOD, 0.45, 0.6, 12.0, jitter_s=0.05)
-    cell = SelforgResult(params=selforg.SelforgParams(seconds=12.0),
+    cell = SelforgResult(params=selforg.Cell(seconds=12.0),
                          seeds=[SeedResult.from_json(seed_record(i, good if i < 8 else bad, heading=5.0 * i))
                                 for i in range(10)])
     a = cell.agreement("commanded")

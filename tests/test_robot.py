@@ -91,3 +91,14 @@ def test_scale_scales_the_robot_and_is_bounded():
     for bad in (0.5, 21.0, 1e300, float("nan")):
         with pytest.raises(ValueError, match="RobotGeometry.scale"):
             replace(base, scale=bad)
+
+
+def test_derived_arrays_are_computed_once_and_read_only():
+    geo = m.RobotGeometry()
+    for name in ("segment_lengths_m", "joint_limits_by_segment", "leg_lengths_m", "tc_positions_m", "joint_limits"):
+        value = getattr(geo, name)
+        assert getattr(geo, name) is value, name
+        with pytest.raises(ValueError, match="read-only"):
+            value[0] = 0.0
+    bigger = dataclasses.replace(geo, scale=10.0)
+    assert np.allclose(bigger.leg_lengths_m, 2 * geo.leg_lengths_m)

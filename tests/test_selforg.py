@@ -1,4 +1,5 @@
 import json
+import re
 
 import pytest
 
@@ -26,7 +27,7 @@ def test_aggregate_counts_the_majority_among_locked_seeds():
 
 @pytest.fixture(scope="module")
 def short():
-    return S.SelforgParams(seconds=6.0)
+    return S.Cell(seconds=6.0)
 
 
 @pytest.mark.slow
@@ -53,42 +54,42 @@ def test_cache_returns_the_stored_result(short, tmp_path):
 
 
 def test_params_validation():
-    with pytest.raises(ValueError, match=r"SelforgParams\.preset"):
-        S.SelforgParams(preset="cpg")
-    with pytest.raises(ValueError, match=r"SelforgParams\.seconds"):
-        S.SelforgParams(seconds=4.0)
+    with pytest.raises(ValueError, match=r"Cell\.preset"):
+        S.Cell(preset="cpg")
+    with pytest.raises(ValueError, match=r"Cell\.seconds"):
+        S.Cell(seconds=4.0)
     with pytest.raises(ValueError, match="run_seeds.seeds"):
-        S.run_seeds(S.SelforgParams(), [])
+        S.run_seeds(S.Cell(), [])
 
 
 def test_sim_overrides_reach_the_simulator_and_bad_ones_are_named():
-    p = S.SelforgParams(sim_overrides=(("foot_friction", 1.0), ("foot_stiffness_n_m", 2e4),
+    p = S.Cell(sim_overrides=(("foot_friction", 1.0), ("foot_stiffness_n_m", 2e4),
                                        ("foot_damping_n_s_m", 600.0)))
     sp = p.sim_params()
     assert sp.foot_friction == 1.0 and sp.foot_stiffness_n_m == 2e4 and sp.actuation.mode == "spring"
-    assert S.SelforgParams().sim_params().foot_stiffness_n_m == 0.0
-    with pytest.raises(ValueError, match=r"SelforgParams\.sim_overrides.*'grip'"):
-        S.SelforgParams(sim_overrides=(("grip", 1.0),))
-    with pytest.raises(ValueError, match=r"SelforgParams\.sim_overrides.*SimParams\.foot_friction"):
-        S.SelforgParams(sim_overrides=(("foot_friction", -1.0),))
-    with pytest.raises(ValueError, match=r"SelforgParams\.sim_overrides"):
-        S.SelforgParams(sim_overrides=[("foot_friction", 1.0)])
+    assert S.Cell().sim_params().foot_stiffness_n_m == 0.0
+    with pytest.raises(ValueError, match=r"Cell\.sim_overrides.*'grip'"):
+        S.Cell(sim_overrides=(("grip", 1.0),))
+    with pytest.raises(ValueError, match=r"Cell\.sim_overrides.*SimParams\.foot_friction"):
+        S.Cell(sim_overrides=(("foot_friction", -1.0),))
+    with pytest.raises(ValueError, match=r"Cell\.sim_overrides"):
+        S.Cell(sim_overrides=[("foot_friction", 1.0)])
 
 
 @pytest.mark.slow
 def test_terrain_and_masses_reach_the_simulator():
     from medaextra.sim.terrain import Plane, Rough, Slope
 
-    assert isinstance(S.SelforgParams().sim_params().terrain, Plane)
-    assert S.SelforgParams(terrain="slope").sim_params().terrain == Slope()
-    assert S.SelforgParams(terrain="rough", masses="insect").sim_params().terrain == Rough()
-    assert S.SelforgParams(masses="insect").sim_params().masses == "insect"
-    with pytest.raises(ValueError, match=r"SelforgParams\.terrain"):
-        S.SelforgParams(terrain="ice")
-    with pytest.raises(ValueError, match=r"SelforgParams\.masses"):
-        S.SelforgParams(masses="lead")
-    rough = S.run_seed(S.SelforgParams(seconds=6.0, terrain="rough"), 1)
-    level = S.run_seed(S.SelforgParams(seconds=6.0), 1)
+    assert isinstance(S.Cell().sim_params().terrain, Plane)
+    assert S.Cell(terrain="slope").sim_params().terrain == Slope()
+    assert S.Cell(terrain="rough", masses="insect").sim_params().terrain == Rough()
+    assert S.Cell(masses="insect").sim_params().masses == "insect"
+    with pytest.raises(ValueError, match=r"Cell\.terrain"):
+        S.Cell(terrain="ice")
+    with pytest.raises(ValueError, match=r"Cell\.masses"):
+        S.Cell(masses="lead")
+    rough = S.run_seed(S.Cell(seconds=6.0, terrain="rough"), 1)
+    level = S.run_seed(S.Cell(seconds=6.0), 1)
     assert len(rough.clean_share) == 6 and rough.distance_m != level.distance_m  # the same seed on other ground
 
 
@@ -101,19 +102,19 @@ def test_unclassified_is_not_a_majority_class():
 
 def test_perturbation_validation():
     with pytest.raises(ValueError, match="Perturbation.leg"):
-        S.SelforgParams(perturbation=(("knock", "XX", 10.0),))
+        S.Cell(perturbation=(("knock", "XX", 10.0),))
     with pytest.raises(ValueError, match="Perturbation.kind"):
-        S.SelforgParams(perturbation=(("kick", "LF", 10.0),))
+        S.Cell(perturbation=(("kick", "LF", 10.0),))
     with pytest.raises(ValueError, match="before the end"):
-        S.SelforgParams(seconds=20.0, perturbation=(("knock", "LF", 25.0),))
+        S.Cell(seconds=20.0, perturbation=(("knock", "LF", 25.0),))
     with pytest.raises(ValueError, match="triples"):
-        S.SelforgParams(perturbation=("knock",))
+        S.Cell(perturbation=("knock",))
 
 
 def test_a_disabled_leg_stays_off_the_floor():
     from medaextra.experiments.walk import Perturbation, walk
 
-    p = S.SelforgParams(seconds=8.0)
+    p = S.Cell(seconds=8.0)
     cp = p.controller_params()
     rec = walk(cp, seconds=8.0, seed=1, sim=p.sim_params(),
                perturbations=(Perturbation("disable", "RM", 5.0),))
@@ -163,5 +164,130 @@ def test_a_peer_that_is_not_a_scheduler_is_a_clear_error_within_the_timeout(not_
     start = time.monotonic()
     with pytest.raises(ValueError, match=r"run_seeds\.scheduler = .* is invalid: must be the address of a running "
                                          r"Dask scheduler"):
-        S.run_seeds(S.SelforgParams(seconds=6.0), [1], scheduler=not_a_scheduler[peer], timeout_s=2.0)
+        S.run_seeds(S.Cell(seconds=6.0), [1], scheduler=not_a_scheduler[peer], timeout_s=2.0)
     assert time.monotonic() - start < 2.0 + 6.0  # the timeout plus the hard deadline's margin, not minutes
+
+
+@pytest.fixture(scope="module")
+def shortest():
+    """The shortest cell there is (Cell.seconds must exceed 5 s), on seeds 1 and 2 in this
+    process: what every other way of running it must reproduce."""
+    p = S.Cell(seconds=5.5)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.delenv("MEDAEXTRA_DASK", raising=False)
+        return p, S.run_seeds(p, [1, 2], jobs=1)
+
+
+def _as_json(result) -> str:
+    return json.dumps([result.to_json(), [s.to_json() for s in result.seeds]])
+
+
+def _computed(cluster) -> int:
+    """Tasks of run_seeds' per-seed function (``_fingerprinted``) that the cluster's scheduler saw finish."""
+    return sum(prefix.state_counts["memory"] for name, prefix in cluster.scheduler.task_prefixes.items()
+               if "fingerprinted" in name)
+
+
+@pytest.mark.slow
+def test_a_dask_cluster_of_two_workers_gives_the_results_of_one_and_of_two_processes(shortest, dask_cluster,
+                                                                                      monkeypatch):
+    p, one = shortest
+    monkeypatch.delenv("MEDAEXTRA_DASK", raising=False)
+    two = S.run_seeds(p, [2, 1], jobs=2)
+    on_dask = S.run_seeds(p, [1, 2], scheduler=dask_cluster.scheduler_address)
+    assert one.seeds[0].to_json() != one.seeds[1].to_json()  # two seeds, two walks
+    assert _as_json(one) == _as_json(two) == _as_json(on_dask)
+    assert _computed(dask_cluster) >= 2  # the seeds ran there
+
+
+@pytest.mark.slow
+def test_medaextra_dask_sends_the_seeds_to_that_scheduler(shortest, dask_cluster, monkeypatch, tmp_path):
+    from medaextra.experiments import cluster
+
+    p, one = shortest
+    monkeypatch.setenv("MEDAEXTRA_DASK", dask_cluster.scheduler_address)
+    monkeypatch.setattr(cluster, "run_parallel", lambda *a, **k: pytest.fail("the seeds ran on worker processes"))
+    before = _computed(dask_cluster)
+    on_dask = S.run_seeds(p, [1, 2], cache_dir=tmp_path)  # no scheduler named: the variable's
+    assert _as_json(on_dask) == _as_json(one)
+    assert _computed(dask_cluster) == before + 2
+    assert S.run_seeds(p, [1, 2], cache_dir=tmp_path).seeds == one.seeds  # cached: the workers run this code
+
+
+def test_jobs_default_to_medaextra_jobs_else_the_cores(monkeypatch):
+    from medaextra import workers
+
+    class Started(Exception):
+        pass
+
+    sizes = []
+
+    def pool(jobs):  # stands in for the pool: records its size, starts nothing
+        sizes.append(jobs)
+        raise Started
+
+    monkeypatch.setattr(workers, "_pool", pool)
+    monkeypatch.setattr(workers, "available_cores", lambda: 4)
+    monkeypatch.delenv("MEDAEXTRA_DASK", raising=False)
+    monkeypatch.delenv("MEDAEXTRA_JOBS", raising=False)
+    p = S.Cell(seconds=6.0)
+    with pytest.raises(Started):
+        S.run_seeds(p, [1, 2, 3, 4, 5])
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "3")
+    with pytest.raises(Started):
+        S.run_seeds(p, [1, 2, 3, 4, 5])
+    with pytest.raises(Started):
+        S.run_seeds(p, [1, 2, 3, 4, 5], jobs=2)  # an explicit number wins
+    assert sizes == [4, 3, 2]
+
+
+@pytest.mark.parametrize("jobs", [0, -1, 2.5, True, "2"])
+def test_bad_jobs_are_named(jobs, monkeypatch):
+    monkeypatch.setattr(S, "run_seed", lambda *a: pytest.fail("no seed may run"))
+    with pytest.raises(ValueError, match=r"run_seeds\.jobs = .* is invalid"):
+        S.run_seeds(S.Cell(seconds=6.0), [1, 2], jobs=jobs)
+
+
+@pytest.mark.parametrize("raw", ["abc", "0", "-1", "2.5", "2000"])
+def test_a_bad_medaextra_jobs_is_named(raw, monkeypatch):
+    monkeypatch.setattr(S, "run_seed", lambda *a: pytest.fail("no seed may run"))
+    monkeypatch.delenv("MEDAEXTRA_DASK", raising=False)
+    monkeypatch.setenv("MEDAEXTRA_JOBS", raw)
+    with pytest.raises(ValueError, match=f"MEDAEXTRA_JOBS='{re.escape(raw)}' is invalid"):
+        S.run_seeds(S.Cell(seconds=6.0), [1, 2])
+
+
+def test_a_bad_or_unreachable_medaextra_dask_is_named(monkeypatch):
+    pytest.importorskip("distributed")
+    monkeypatch.setattr(S, "run_seed", lambda *a: pytest.fail("no seed may run"))
+    monkeypatch.setenv("MEDAEXTRA_DASK", "http://host:8786")
+    with pytest.raises(ValueError, match=r"MEDAEXTRA_DASK='http://host:8786' is invalid"):
+        S.run_seeds(S.Cell(seconds=6.0), [1])
+    monkeypatch.setenv("MEDAEXTRA_DASK", "tcp://127.0.0.1:1")  # nothing listens there
+    with pytest.raises(ValueError, match=r"run_seeds\.scheduler = 'tcp://127\.0\.0\.1:1' is invalid: .* "
+                                         r"\(the scheduler that MEDAEXTRA_DASK names; unset it"):
+        S.run_seeds(S.Cell(seconds=6.0), [1], timeout_s=1.0)
+
+
+def test_a_cells_alpha_left_out_is_its_presets_own_and_one_key():
+    from medaextra.control.controller import ADAPTIVE
+    from medaextra.control.presets import EMERGENT_ALPHA, SELFORG_ALPHA
+
+    assert S.Cell().controller_params().alpha == SELFORG_ALPHA
+    assert S.Cell(preset="emergent").controller_params().alpha == EMERGENT_ALPHA
+    assert S.Cell(alpha=ADAPTIVE).controller_params().adaptive
+    assert S.Cell(preset="corrected").resolved_alpha == ADAPTIVE
+    # left out or named, the preset's own alpha is one experiment with one cache key
+    assert S.canonical_params(S.Cell()) == S.canonical_params(S.Cell(alpha=SELFORG_ALPHA))
+    assert S.canonical_params(S.Cell()) != S.canonical_params(S.Cell(alpha=ADAPTIVE))
+    with pytest.raises(ValueError, match=r"Cell\.alpha"):
+        S.Cell(alpha="sometimes")
+
+
+def test_dotted_sim_overrides_reach_into_the_actuation():
+    p = S.Cell(sim_overrides=(("actuation.spring_nm_per_rad", 100.0), ("foot_friction", 0.8))).sim_params()
+    assert p.actuation.spring_nm_per_rad == 100.0 and p.actuation.mode == "spring" and p.foot_friction == 0.8
+    with pytest.raises(ValueError, match="actuation.stiffness"):
+        S.Cell(sim_overrides=(("actuation.stiffness", 1.0),))
+    with pytest.raises(ValueError, match=r"Cell\.sim_overrides"):
+        S.Cell(sim_overrides=(("actuation", 1.0),))

@@ -1,5 +1,6 @@
-"""What the environment sets: fast mode, the Kiel folder, the result cache."""
+"""What the environment sets: fast mode, the Kiel folder, the result cache, the workers and the scheduler."""
 
+import re
 from pathlib import Path
 
 from medaextra import settings
@@ -61,3 +62,31 @@ def test_a_perturbation_changes_a_walk_and_keys_the_cache(monkeypatch):
     diff = np.abs(moved["cpg"] - plain["cpg"]).max()
     assert 0 < diff < 0.5  # another trajectory, of the same walk
     assert moved.t.shape == plain.t.shape
+
+
+def test_jobs_is_read_and_checked(monkeypatch):
+    import pytest
+
+    monkeypatch.delenv(settings.JOBS_ENV, raising=False)
+    assert settings.jobs() is None  # unset: the cores (medaextra.workers.default_jobs)
+    for raw, value in (("", None), ("  ", None), ("1", 1), (" 3 ", 3), ("1024", 1024)):
+        assert settings.jobs({settings.JOBS_ENV: raw}) == value
+    for raw in ("0", "-1", "abc", "2.5", "1025", "1e3", "+2", "²"):
+        with pytest.raises(ValueError, match=re.escape(f"MEDAEXTRA_JOBS={raw!r} is invalid: use a whole number")):
+            settings.jobs({settings.JOBS_ENV: raw})
+
+
+def test_dask_scheduler_is_read_and_checked(monkeypatch):
+    import pytest
+
+    monkeypatch.delenv(settings.DASK_ENV, raising=False)
+    assert settings.dask_scheduler() is None  # unset: worker processes
+    for raw, value in (("", None), (" ", None), ("local", "local"), (" Local ", "local"),
+                       ("tcp://127.0.0.1:8786", "tcp://127.0.0.1:8786"), ("scheduler:8786", "scheduler:8786"),
+                       ("tls://dask.example.org:8786", "tls://dask.example.org:8786"),
+                       ("tcp://[::1]:8786", "tcp://[::1]:8786")):
+        assert settings.dask_scheduler({settings.DASK_ENV: raw}) == value
+    for raw in ("tcp://host", "http://host:8786", "tcp://host:0", "tcp://host:99999", "two words:1", "yes",
+                "inproc://10.0.0.1/1/1"):
+        with pytest.raises(ValueError, match=re.escape(f"MEDAEXTRA_DASK={raw!r} is invalid: use 'local' or a Dask")):
+            settings.dask_scheduler({settings.DASK_ENV: raw})

@@ -13,7 +13,7 @@ BAD = footfalls.synthetic_contact(gait.TEMPLATES["tripod"], 0.45, 0.6, 12.0, jit
 
 
 def cell(n_good, n=10, speed=0.35):
-    return SelforgResult(params=selforg.SelforgParams(seconds=12.0),
+    return SelforgResult(params=selforg.Cell(seconds=12.0),
                          seeds=[SeedResult.from_json(seed_record(i, GOOD if i < n_good else BAD, speed=speed))
                                 for i in range(n)])
 
@@ -40,7 +40,7 @@ def test_effects_in_words():
 
 
 def test_unloading_of_a_short_run():
-    un = study.unloading(selforg.SelforgParams(seconds=6.0), 1)
+    un = study.unloading(selforg.Cell(seconds=6.0), 1)
     assert un.footfalls.shape == un.trace.foot_force.shape and 0 <= un.stance_short <= 1
     assert un.footfall_trace["contact"].max() == 1.0 and len(un.stance_runs) + len(un.swing_runs) > 0
     with pytest.raises(KeyError):
@@ -64,3 +64,15 @@ def test_footfall_table_of_known_seeds():
     assert row["worst leg"] == "RF" and row["clean, worst leg"] == 0.8 and row["seeds clean on every leg"] == 0.0
     assert row["duty error, fore legs"] == pytest.approx(-0.09)
     assert row["duty error, mid and hind"] == pytest.approx(0.005)
+
+
+def test_best_by_breaks_ties_with_the_next_measure_and_the_runner_binds_seeds():
+    cells = {"a": cell(6), "b": cell(8, speed=0.2), "c": cell(8)}
+    assert study.best_by(cells, study.locked_share) == "b"  # the first of the tie
+    assert study.best_by(cells, study.locked_share, lambda r: r.aggregate["mean_speed_bl_s"]) == "c"
+    assert study.shared_share(cells["a"]) == cells["a"].agreement("measured").cluster_fraction
+    assert study.locked_on_shared(cells["c"]) == cells["c"].locked_in_cluster()
+    run = study.Runner((1,), 6.0)
+    r = run(alpha=0.0)
+    assert [s.seed for s in r.seeds] == [1] and r.params.seconds == 6.0 and r.params.alpha == 0.0
+    assert run(selforg.Cell(preset="emergent"), seconds=7.0).params.seconds == 7.0

@@ -46,3 +46,12 @@ def test_urdf_joints_axes_and_limits():
     assert float(lim.get("lower")) == pytest.approx(np.radians(-130))
     assert float(lim.get("upper")) == pytest.approx(np.radians(-20))
     assert float(lim.get("effort")) == 30.0
+
+
+def test_inertia_table_has_one_row_per_mass_model():
+    table = urdf.inertia_table()
+    assert list(table.index) == list(MASS_MODELS)
+    thesis = urdf.body_inertia(RobotGeometry(), MASS_MODELS["thesis"])
+    assert table.loc["thesis", "body link [kg]"] == thesis.mass_kg
+    assert table.loc["thesis", "body COM ahead of abdomen centre [mm]"] == thesis.com_m[0] * 1e3
+    assert table.loc["insect", "total mass [kg]"] == MASS_MODELS["insect"].total_kg

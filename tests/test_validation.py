@@ -23,7 +23,7 @@ from medaextra.data.steps import StepParams
 from medaextra.data.synthetic import DEFAULT_STEPS
 from medaextra.data.tracks import Calibration, CleaningParams
 from medaextra.experiments.mi_sweep import SweepParams
-from medaextra.experiments.selforg import SelforgParams
+from medaextra.experiments.selforg import Cell
 from medaextra.experiments.walk import Perturbation
 from medaextra.sim.physics import Actuation, SimParams
 from medaextra.sim.terrain import Plane, Rough, Slope
@@ -31,7 +31,7 @@ from medaextra.sim.terrain import Plane, Rough, Slope
 INSTANCES = {
     "CPGParams": CPGParams(), "RBFParams": RBFParams(), "ForwardModelParams": ForwardModelParams(),
     "DualRateParams": DualRateParams(), "ControllerParams": ControllerParams(), "Actuation": Actuation(),
-    "SimParams": SimParams(), "SweepParams": SweepParams(), "SelforgParams": SelforgParams(),
+    "SimParams": SimParams(), "SweepParams": SweepParams(), "Cell": Cell(),
     "Perturbation": Perturbation(kind="knock", leg="LF", at_s=10.0), "FootfallParams": FootfallParams(),
     "RobotGeometry": RobotGeometry(), "BodySegment": BodySegment(name="abdomen", length_m=0.24, centre_x_m=0.0),
     "MassModel": THESIS_SCENE_MASSES, "Measurement": Measurement(mean=7.1, sd=0.5, unit="mm"),
@@ -41,7 +41,7 @@ INSTANCES = {
 }
 FIELDS = [(cls, f.name) for cls, inst in INSTANCES.items() for f in dataclasses.fields(inst)]
 
-ACCEPTS_NONE = {("ControllerParams", "alpha"), ("ControllerParams", "swing_s"), ("SelforgParams", "alpha"), ("SelforgParams", "mi"),
+ACCEPTS_NONE = {("ControllerParams", "swing_s"), ("Cell", "alpha"), ("Cell", "mi"),
                 ("SweepParams", "replace_centers"), ("Calibration", "lateral_to_dorsal")}
 FREE_TEXT = {("MassModel", "name"), ("MassModel", "source"), ("BodySegment", "name")}
 
@@ -126,10 +126,10 @@ def test_regressions_named_in_the_audit():
     end_inside_swing = step.swing_onset + step.swing_frames // 2
     with pytest.raises(ValueError, match="track_dorsal"):  # the interval must contain the whole swing
         dataclasses.replace(step, track_dorsal=(step.track_dorsal[0], end_inside_swing))
-    with pytest.raises(ValueError, match=r"SelforgParams\.overrides"):
-        SelforgParams(overrides=(("no_such_field", 1.0),))
+    with pytest.raises(ValueError, match=r"Cell\.overrides"):
+        Cell(overrides=(("no_such_field", 1.0),))
     with pytest.raises(ValueError, match=r"ControllerParams\.gate"):
-        SelforgParams(overrides=(("gate", "sometimes"),))
+        Cell(overrides=(("gate", "sometimes"),))
 
 
 # ---- every numeric field of the frozen parameter dataclasses has a physical range ----

@@ -2,6 +2,7 @@
 
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -23,6 +24,48 @@ def test_jobs_are_capped_at_the_available_cores():
     assert W.capped_jobs(cores) == (cores, None)
     jobs, note = W.capped_jobs(cores + 6)
     assert jobs == cores and f"lowered to {cores}" in note
+
+
+def test_default_jobs_are_medaextra_jobs_else_the_cores(monkeypatch):
+    monkeypatch.setattr(W, "available_cores", lambda: 4)
+    monkeypatch.delenv("MEDAEXTRA_JOBS", raising=False)
+    assert W.default_jobs() == 4 and W.capped_jobs() == (4, None)
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "")
+    assert W.default_jobs() == 4
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "3")
+    assert W.default_jobs() == 3 and W.capped_jobs() == (3, None) and W.capped_jobs(2) == (2, None)
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "16")  # above the cores: lowered, and the note says where 16 came from
+    jobs, note = W.capped_jobs()
+    assert jobs == 4 and note.startswith("MEDAEXTRA_JOBS=16 lowered to 4")
+    for raw in ("0", "-1", "abc", "2.5", "1025"):
+        monkeypatch.setenv("MEDAEXTRA_JOBS", raw)
+        with pytest.raises(ValueError, match=re.escape(f"MEDAEXTRA_JOBS={raw!r} is invalid")):
+            W.default_jobs()
+        with pytest.raises(ValueError, match="MEDAEXTRA_JOBS"):
+            W.run_parallel(math.sqrt, [4.0, 9.0])
+
+
+def test_run_parallel_without_jobs_uses_the_default(monkeypatch):
+    class Started(Exception):
+        pass
+
+    sizes = []
+
+    def pool(jobs):  # stands in for the pool: records its size, starts nothing
+        sizes.append(jobs)
+        raise Started
+
+    monkeypatch.setattr(W, "_pool", pool)
+    monkeypatch.setattr(W, "available_cores", lambda: 4)
+    monkeypatch.delenv("MEDAEXTRA_JOBS", raising=False)
+    with pytest.raises(Started):
+        W.run_parallel(math.sqrt, [4.0, 9.0])
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "3")
+    with pytest.raises(Started):
+        W.run_parallel(math.sqrt, [4.0, 9.0])
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "1")
+    assert W.run_parallel(math.sqrt, [4.0, 9.0]) == [2.0, 3.0]  # one job: in this process
+    assert sizes == [4, 3]
 
 
 def _children(pid):

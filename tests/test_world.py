@@ -171,3 +171,43 @@ def test_compliant_feet_sink_by_their_load_over_the_stiffness():
         SimParams(foot_stiffness_n_m=k)
     with pytest.raises(ValueError, match=r"SimParams\.foot_stiffness_n_m"):
         SimParams(foot_stiffness_n_m=float("nan"), foot_damping_n_s_m=1.0)
+
+
+class _FreshAngles(Simulator):
+    """The spring reads the joint angles from pybullet before every substep (what the simulator did
+    before it kept the angles the last observation read)."""
+
+    def _apply_spring(self) -> None:
+        self._q_read = None
+        super()._apply_spring()
+
+
+def _spring_walk(cls, teleport: bool) -> list[np.ndarray]:
+    from medaextra.sim.physics import Actuation
+
+    rows = []
+    with cls(SimParams(mode="free", actuation=Actuation(mode="spring"))) as sim:
+        pb = sim.pybullet
+        for k in range(60):
+            if teleport and k == 30:  # a joint moved from outside, through call(): the kept angles go
+                sim.call(pb.resetJointState, sim.robot, int(sim.joint_ids[0, 1]), 0.4, 0.0)
+            obs = sim.step(sim.pose + 0.1 * np.sin(0.2 * k))
+            rows.append(np.concatenate([obs.q.ravel(), obs.foot_force, obs.base_pos]))
+    return rows
+
+
+@pytest.mark.parametrize("teleport", [False, True])
+def test_kept_joint_angles_give_the_same_bits_as_reading_them_again(teleport):
+    kept, fresh = _spring_walk(Simulator, teleport), _spring_walk(_FreshAngles, teleport)
+    assert all(np.array_equal(a, b) for a, b in zip(kept, fresh))
+
+
+def test_engine_time_is_part_of_the_step_time():
+    with Simulator(SimParams(mode="free")) as sim:
+        assert sim.engine_s == 0.0 and sim.step_s == 0.0
+        for _ in range(20):
+            sim.step()
+        assert 0.0 < sim.engine_s < sim.step_s
+        before = sim.engine_s
+        sim.step_bare(10)
+        assert sim.engine_s > before and sim.tick == 30

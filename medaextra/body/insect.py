@@ -149,6 +149,16 @@ def leg_table() -> pd.DataFrame:
     return pd.DataFrame(rows).set_index(["segment", "part"])
 
 
+def with_spread(table: pd.DataFrame, length_digits: int = 1, mass_digits: int = 1) -> pd.DataFrame:
+    """A :func:`body_table` or :func:`leg_table` as the thesis prints it: "mean ± sd" text per length
+    (mm, ``length_digits`` decimals) and mass (mg, ``mass_digits`` decimals), same index."""
+    def spread(mean, sd, digits):
+        return [f"{m:.{digits}f} ± {s:.{digits}f}" for m, s in zip(mean, sd)]
+
+    return pd.DataFrame({"length [mm]": spread(table.length_mm, table.length_sd_mm, length_digits),
+                         "mass [mg]": spread(table.mass_mg, table.mass_sd_mg, mass_digits)}, index=table.index)
+
+
 def sum_check() -> pd.DataFrame:
     """Do the parts add up to the stated totals, within the stated spread of the total?
 

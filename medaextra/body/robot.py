@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import pandas as pd
@@ -56,6 +57,12 @@ def joint_table(geometry: "RobotGeometry | None" = None) -> pd.DataFrame:
 
 def _deg(*values: float) -> tuple[float, ...]:
     return tuple(math.radians(v) for v in values)
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    """``a`` made read-only: a derived array a geometry computes once and hands to every caller."""
+    a.setflags(write=False)
+    return a
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -223,15 +230,15 @@ class RobotGeometry:
         return self.scale * BODY_LENGTH_MM["body"].mean * 1e-3
 
     # ---- derived values (per segment) ----
-    @property
+    @cached_property
     def segment_lengths_m(self) -> np.ndarray:
         """Coxa, femur, tibia lengths per segment as built, shape (3, 3) [segment, joint link], m."""
-        return self._scaled(np.array([self.coxa_m, self.femur_m, self.tibia_m]).T)
+        return _frozen(self._scaled(np.array([self.coxa_m, self.femur_m, self.tibia_m]).T))
 
-    @property
+    @cached_property
     def joint_limits_by_segment(self) -> np.ndarray:
         """Joint limits, shape (3 segments, 3 joints, 2 [low, high]), rad."""
-        return np.array([[self.tc_limits_rad, self.ctr_limits_rad, fti] for fti in self.fti_limits_rad])
+        return _frozen(np.array([[self.tc_limits_rad, self.ctr_limits_rad, fti] for fti in self.fti_limits_rad]))
 
     @property
     def body_length_m(self) -> float:
@@ -241,21 +248,21 @@ class RobotGeometry:
         return hi - lo
 
     # ---- derived values (per leg, LEGS order) ----
-    @property
+    @cached_property
     def leg_lengths_m(self) -> np.ndarray:
         """Coxa, femur, tibia lengths per leg, shape (6, 3), m."""
-        return self.segment_lengths_m[SEGMENT_INDEX]
+        return _frozen(self.segment_lengths_m[SEGMENT_INDEX])
 
-    @property
+    @cached_property
     def tc_positions_m(self) -> np.ndarray:
         """TC joint positions, shape (6, 3), m, robot frame."""
         x = self._scaled(np.asarray(self.tc_x_m))[SEGMENT_INDEX]
-        return np.stack([x, SIDE_SIGN * self._scaled(self.tc_half_width_m), np.zeros(6)], axis=1)
+        return _frozen(np.stack([x, SIDE_SIGN * self._scaled(self.tc_half_width_m), np.zeros(6)], axis=1))
 
-    @property
+    @cached_property
     def joint_limits(self) -> np.ndarray:
         """Joint limits per leg, shape (6, 3, 2), rad."""
-        return self.joint_limits_by_segment[SEGMENT_INDEX]
+        return _frozen(self.joint_limits_by_segment[SEGMENT_INDEX])
 
     @property
     def initial_pose(self) -> np.ndarray:

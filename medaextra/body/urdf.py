@@ -20,8 +20,9 @@ from dataclasses import dataclass
 from xml.sax.saxutils import escape
 
 import numpy as np
+import pandas as pd
 
-from medaextra.body.masses import MassModel, mass_model
+from medaextra.body.masses import MASS_MODELS, MassModel, mass_model
 from medaextra.body.robot import JOINTS, MAX_JOINT_TORQUE_NM, MAX_JOINT_VELOCITY_RAD_S, RobotGeometry
 from medaextra.legs import LEGS, SEGMENT_INDEX, SIDE_SIGN
 
@@ -73,6 +74,19 @@ def body_inertia(geometry: RobotGeometry, masses: MassModel) -> BodyInertia:
         izz += perp + mi * dx2
     return BodyInertia(mass_kg=float(m.sum()), com_m=np.array([com_x, 0.0, 0.0]),
                        inertia=np.array([ixx, iyy, izz]))
+
+
+def inertia_table(geometry: RobotGeometry | None = None, models: dict[str, MassModel] | None = None) -> pd.DataFrame:
+    """The body link's mass properties under each mass model, one row per model (default
+    :data:`medaextra.body.masses.MASS_MODELS`): total mass and body link mass (kg), the body's centre of
+    mass ahead of the abdomen centre (mm) and its principal moments (kg m²)."""
+    rows, geometry = {}, geometry or RobotGeometry()
+    for name, masses in (models or MASS_MODELS).items():
+        b = body_inertia(geometry, masses)
+        rows[name] = {"total mass [kg]": masses.total_kg, "body link [kg]": b.mass_kg,
+                      "body COM ahead of abdomen centre [mm]": b.com_m[0] * 1e3,
+                      "Ixx [kg m²]": b.inertia[0], "Iyy = Izz [kg m²]": b.inertia[1]}
+    return pd.DataFrame(rows).T
 
 
 def _f(v: float) -> str:

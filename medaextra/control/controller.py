@@ -51,6 +51,10 @@ from medaextra.validation import check_choice, check_in_range, check_instance, i
 
 CONTROL_TICK_S: float = 0.01  # §2.1: one CPG step per 10-ms simulation step (ControllerParams.period_s)
 
+ADAPTIVE: str = "adaptive"
+"""The value of ``alpha`` that asks for adaptation (the parameters' ``adaptation`` rule sets alpha each tick)."""
+
+
 @dataclass(frozen=True, kw_only=True)
 class ControllerParams:
     """Everything the per-leg modules need; :func:`medaextra.control.presets.preset` gives the named sets.
@@ -67,8 +71,9 @@ class ControllerParams:
         kernel it was trained with (:func:`medaextra.control.networks.online_denominators`).
     forward_model : ForwardModelParams
     learner : DualRateParams
-    alpha : float or None
-        None: adaptive (see ``adaptation``); a number: fixed feedback strength.
+    alpha : float or :data:`ADAPTIVE`
+        ``ADAPTIVE`` (``"adaptive"``, the default, as the thesis): set each tick by the ``adaptation`` rule;
+        a number: a fixed feedback strength.
     adaptation : ``"dual-rate"`` or ``"budget"``
         The adaptive rule: the thesis's dual-rate learner (``learner``) or the error-budget gain (``budget``).
     budget : BudgetParams
@@ -104,7 +109,7 @@ class ControllerParams:
     online_kernel: Literal["sigma", "trained"] = "sigma"  # bug 2
     forward_model: ForwardModelParams = field(default_factory=ForwardModelParams)
     learner: DualRateParams = field(default_factory=DualRateParams)
-    alpha: float | None = None
+    alpha: float | str = ADAPTIVE  # the thesis adapts it (§4.3)
     adaptation: Literal["dual-rate", "budget"] = "dual-rate"  # the thesis's
     budget: BudgetParams = field(default_factory=BudgetParams)
     learning_start_s: float = 3.0  # §4.2
@@ -125,7 +130,10 @@ class ControllerParams:
         check_choice(owner, "online_kernel", self.online_kernel, ONLINE_KERNELS)
         check_instance(owner, "forward_model", self.forward_model, ForwardModelParams)
         check_instance(owner, "learner", self.learner, DualRateParams)
-        if self.alpha is not None:
+        if self.alpha is None or (isinstance(self.alpha, str) and self.alpha != ADAPTIVE):
+            raise invalid(owner, "alpha", self.alpha, f"a number in [0, 10] or ADAPTIVE ({ADAPTIVE!r}: set by the "
+                          "adaptation rule); None does not mean adaptive")
+        if self.alpha != ADAPTIVE:
             check_in_range(owner, "alpha", self.alpha, 0.0, 10.0)
         check_choice(owner, "adaptation", self.adaptation, ("dual-rate", "budget"))
         check_instance(owner, "budget", self.budget, BudgetParams)
@@ -162,7 +170,8 @@ class ControllerParams:
 
     @property
     def adaptive(self) -> bool:
-        return self.alpha is None
+        """alpha is set each tick by the ``adaptation`` rule (``alpha == ADAPTIVE``)."""
+        return self.alpha == ADAPTIVE
 
 
 @dataclass(frozen=True)

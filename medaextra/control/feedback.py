@@ -85,7 +85,8 @@ class ForceParams:
 def filtered_force(buffer: np.ndarray, raw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Push this tick's raw (noisy) forces (6,) into the per-leg buffer (6, window), newest last;
     return the new buffer and its mean ``F_bar`` (6,), N."""
-    buf = np.roll(buffer, -1, axis=1)
+    buf = np.empty_like(buffer)
+    buf[:, :-1] = buffer[:, 1:]
     buf[:, -1] = raw
     return buf, buf.mean(axis=1)
 
@@ -245,14 +246,16 @@ def gate(o_prev: np.ndarray, a_prev: np.ndarray, held_s: np.ndarray, o: np.ndarr
     if "hold" in params.mode:
         entering = late_swing & (phase_new < duty) & (phase_new < phase_prev)
         hold = entering & ~touch & (held_s < params.timeout_s)
-        o = np.where(hold[:, None], o_prev, o)
-        a = np.where(hold[:, None], a_prev, a)
-        hold_time = np.where(hold, held_s + dt_s, 0.0)
+        if hold.any():  # (the selections below are the identity for no leg)
+            o = np.where(hold[:, None], o_prev, o)
+            a = np.where(hold[:, None], a_prev, a)
+            hold_time = np.where(hold, held_s + dt_s, 0.0)
     if "reset" in params.mode:
         reset = late_swing & touch
-        o = np.where(reset[:, None], start_state, o)
-        a = np.where(reset[:, None], np.arctanh(np.clip(start_state, -0.999999, 0.999999)), a)
-        hold_time = np.where(reset, 0.0, hold_time)
+        if reset.any():
+            o = np.where(reset[:, None], start_state, o)
+            a = np.where(reset[:, None], np.arctanh(np.clip(start_state, -0.999999, 0.999999)), a)
+            hold_time = np.where(reset, 0.0, hold_time)
     return o, a, hold_time
 
 

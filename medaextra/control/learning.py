@@ -54,6 +54,25 @@ def dual_rate_step(k_fast: np.ndarray, k_slow: np.ndarray, error: np.ndarray, pa
     return kf, ks, kf + ks
 
 
+def dual_rate_response(params: DualRateParams, ticks: int = 3000, error: float = 1.0) -> np.ndarray:
+    """The learner's two states under a constant ``error``, from zero: shape (ticks, 2), (k_fast, k_slow)
+    after each of ``ticks`` updates (thesis Fig 3.7 as a response; their sum approaches
+    :meth:`DualRateParams.fixed_point`)."""
+    kf = ks = np.zeros(1)
+    out = np.empty((ticks, 2))
+    for k in range(ticks):
+        kf, ks, _ = dual_rate_step(kf, ks, np.full(1, error), params)
+        out[k] = kf[0], ks[0]
+    return out
+
+
+def near_fixed_point(alpha, error, params: DualRateParams, rtol: float = 0.35, atol: float = 0.005):
+    """Whether each ``alpha`` (numbers or a Series, e.g. one per seed) lies near the learner's fixed point
+    for its mean ``error``: within ``rtol`` of it plus ``atol``. Same type and shape as ``alpha``."""
+    target = error.map(params.fixed_point) if hasattr(error, "map") else params.fixed_point(error)
+    return abs(alpha - target) < rtol * target + atol
+
+
 @dataclass(frozen=True, kw_only=True)
 class BudgetParams:
     """An error-budget gain (chapter 10): each leg's alpha grows while its contact-prediction error is

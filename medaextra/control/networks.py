@@ -4,7 +4,8 @@ The presets' networks ship in ``data/derived`` (:data:`DERIVED`, :func:`shipped_
 :func:`medaextra.experiments.artifacts.regenerate_shipped` from :func:`preset_training`); the selforg
 preset's is trained for its hold point (:func:`aligned_network`). :func:`network_for` picks the one a
 :class:`~medaextra.control.controller.ControllerParams` names; :func:`online_denominators` is the
-online-kernel choice (bug 2).
+online-kernel choice (bug 2). How well the presets' networks fit (:func:`fit_table`) and how smoothly
+they follow a running CPG (:func:`output_jump_deg`) are chapter 5's measures.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from dataclasses import replace
 from functools import lru_cache
 
 import numpy as np
+import pandas as pd
 
 from medaextra.body.trajectories import (
     STRAIGHT_DUTY,
@@ -21,8 +23,9 @@ from medaextra.body.trajectories import (
     thesis_trajectories,
 )
 from medaextra.control.premotor import PremotorNetwork, Training, load, train
-from medaextra.control.rbf import THESIS_WINDOW, phase_offset_for
+from medaextra.control.rbf import OUTPUTS, THESIS_WINDOW, phase_offset_for
 from medaextra.data.footloops import analyse_recording
+from medaextra.legs import LEGS
 from medaextra.paths import DATA_DIR
 from medaextra.settings import perturbation, perturbed
 from medaextra.validation import invalid
@@ -121,3 +124,25 @@ def online_denominators(kernel: str) -> np.ndarray | None:
     if kernel not in ONLINE_KERNELS:
         raise invalid("online_denominators", "kernel", kernel, f"one of {ONLINE_KERNELS}")
     return np.asarray(THESIS_ONLINE_SIGMA, float) if kernel == "sigma" else None
+
+
+def fit_table(trainings: dict[str, Training]) -> pd.DataFrame:
+    """How each preset's training fits its 40 samples, right legs: one row per (preset, leg, output) with
+    the RMS error of the delta rule and of the closed form (rad for the joints, label units for contact),
+    the delta rule's epochs and whether it converged (``trainings``: preset -> :func:`preset_training`)."""
+    rows = []
+    for name, tr in trainings.items():
+        for i, leg in enumerate(LEGS[:3]):
+            for j, out in enumerate(OUTPUTS):
+                rows.append({"preset": name, "leg": leg, "output": out,
+                             "RMSE delta rule": tr.rmse_delta[i, j], "RMSE closed form": tr.rmse_closed[i, j],
+                             "epochs": int(tr.delta_result.epochs[i, j]),
+                             "converged": bool(tr.delta_result.converged[i, j])})
+    return pd.DataFrame(rows).set_index(["preset", "leg", "output"])
+
+
+def output_jump_deg(outputs: np.ndarray, leg: int = 0, output: int = 2, after: int = 100) -> float:
+    """The largest change of one network output from one step to the next, deg (``outputs``: shape (m, 6, 4),
+    the joints in rad, e.g. :meth:`PremotorNetwork.predict` of a CPG run), from step ``after`` on (the limit
+    cycle); default the right fore leg's FTi, where the thesis's window leaves the cycle open."""
+    return float(np.degrees(np.abs(np.diff(outputs[after:, leg, output])).max()))

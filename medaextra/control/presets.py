@@ -1,19 +1,22 @@
-"""The named controller parameter sets, and field-by-field changes to them.
+"""The named presets: a controller and the simulator it is meant for, each one entry of :data:`REGISTRY`.
 
-:func:`preset` builds ``thesis``, ``corrected``, ``selforg`` and ``emergent``; every difference between
-them is a named field of :class:`~medaextra.control.controller.ControllerParams`, so a chapter can switch
-one ingredient at a time (:func:`with_overrides`). The simulator a preset is meant for is
-:data:`medaextra.experiments.walk.SIM_PRESETS` (compliant feet for ``emergent``).
+A preset is a base preset plus named changes, as data: dotted ``(field, value)`` pairs of
+:class:`~medaextra.control.controller.ControllerParams` (``"gate.mode"`` reaches into a group) and of
+:class:`~medaextra.sim.physics.SimParams` (applied by :func:`medaextra.experiments.walk.sim_for`; this
+module only holds them, the control layer does not import the simulator). Every difference between
+two presets is a named field, so a chapter can switch one ingredient at a time (:func:`with_overrides`),
+and a new preset is one new entry.
+
+:func:`preset` builds the controller half. Its ``alpha``: left out (None), the preset's own; a number,
+a fixed feedback strength; :data:`ADAPTIVE`, set each tick by the preset's adaptation rule.
 """
 
 from __future__ import annotations
 
-from dataclasses import fields, is_dataclass, replace
+from dataclasses import dataclass, replace
 
-from medaextra.control.controller import ControllerParams
-from medaextra.control.feedback import FeedbackParams, ForceParams, GateParams
-from medaextra.control.forward_model import ForwardModelParams
-from medaextra.validation import invalid
+from medaextra.control.controller import ADAPTIVE, ControllerParams
+from medaextra.validation import check_in_range, invalid, replaced
 
 SELFORG_ALPHA: float = 0.03  # chapter 9: the fixed alpha of the selforg preset (its alpha scan)
 
@@ -22,52 +25,128 @@ EMERGENT_ALPHA: float = 0.015  # chapter 10: the operating point, among the scan
 EMERGENT_NEIGHBOUR_RATIO: float = 1.0 / 3.0  # chapter 10: g / alpha of the operating point (neighbour over own gain)
 EMERGENT_SWING_S: float = 0.2  # Wilson 1966: the swing time stays nearly constant as insects speed up
 
-PRESETS: tuple[str, ...] = ("thesis", "corrected", "selforg", "emergent")
+SOFT_FOOT_STIFFNESS_N_M: float = 2e4  # chapter 9: compliant foot contacts (a foot sinks about 1.5 mm standing)
+SOFT_FOOT_DAMPING_N_S_M: float = 600.0  # chapter 9: a little over critical, 2 sqrt(k m) = 490 N s/m for m = 18 kg / 6
+SOFT_FEET: tuple = (("foot_stiffness_n_m", SOFT_FOOT_STIFFNESS_N_M), ("foot_damping_n_s_m", SOFT_FOOT_DAMPING_N_S_M))
+"""SimParams changes for compliant foot contacts (chapter 9: a stance foot that stays loaded)."""
+
+COMPLIANT_JOINTS: tuple = (("actuation.mode", "spring"),)
+"""SimParams change for spring + damper joints (chapter 9)."""
 
 
-def preset(name: str, alpha: float | None = None) -> ControllerParams:
-    """The named parameter sets.
+@dataclass(frozen=True)
+class Preset:
+    """One named preset: what it changes on top of its base.
 
-    ``thesis``: the original as it ran (per-leg online kernel widths, inverted forward model, all CPGs
-    identical at (0, 0), the 15.6121 normalisation, the thesis network).
-    ``corrected``: the fixes of the original's discrepancies (§6), each a field: the trained kernel (bug 2),
-    the intended forward-model polarity (bug 3), random initial phases (bug 5), tripod-share force
-    normalisation (bug 13), and the corrected network (metric trajectories, centres over one period, bug 6).
-    ``selforg``: the corrected preset plus the ingredients chapter 9 studies one by one: MI 0.05,
-    straight-line stance strokes (duty 0.70), the hold point aligned to late stance, each leg's force
-    divided by its own standing load, the touch-down gate (hold + reset, the held foot descending at
-    0.1 m/s) and a fixed alpha of :data:`SELFORG_ALPHA` (pass ``alpha`` to change it; the simulator
-    should use compliant joints, ``Actuation(mode="spring")``).
-    ``emergent``: the selforg preset with chapter 10's operating point: MI :data:`EMERGENT_MI`, a fixed
-    swing time :data:`EMERGENT_SWING_S` (the stance share falls with MI), the ``tegotae`` rule with
-    ``g = alpha x`` :data:`EMERGENT_NEIGHBOUR_RATIO` and alpha :data:`EMERGENT_ALPHA`, on compliant feet
-    (:data:`medaextra.experiments.walk.SIM_PRESETS`); with ``alpha=None`` set afterwards it adapts alpha
-    with the error-budget gain (``adaptation="budget"``). ``alpha=0`` is its control: every load-driven coupling is off (own and
-    neighbour feedback, the touch-down hold, reset and descent), so the CPGs keep their random phases.
+    Attributes
+    ----------
+    base : str or None
+        The preset it starts from (None: :class:`ControllerParams` and ``SimParams`` defaults, the thesis).
+    controller : tuple of (name, value)
+        Dotted ControllerParams changes, the preset's own ``alpha`` among them when it has a fixed one.
+    sim : tuple of (name, value)
+        Dotted SimParams changes on top of the base's.
+    neighbour_ratio : float or None
+        When set, the neighbour gain follows the own-load gain: ``g = ratio x alpha``
+        (:func:`neighbour_gain_for`; for an adaptive alpha, ``ratio x`` the preset's own alpha), and
+        ``alpha = 0`` is the uncoupled control (:func:`uncoupled`).
+    about : str
+        One line for tables and ``--help``.
     """
-    base = ControllerParams(alpha=alpha)
-    if name == "thesis":
-        return base
-    if name == "corrected":
-        return replace(base, network="corrected", online_kernel="trained",
-                       forward_model=ForwardModelParams(polarity="intended"), initial_phases="random",
-                       force=ForceParams(normalisation="tripod"))
-    if name == "selforg":
-        return replace(preset("corrected", alpha=SELFORG_ALPHA if alpha is None else alpha), network="aligned",
-                       mi=0.05, force=ForceParams(normalisation="standing"),
-                       gate=GateParams(mode="hold+reset", descent_m_s=0.1), trajectory="straight")
-    if name == "emergent":
-        a = EMERGENT_ALPHA if alpha is None else alpha
-        p = replace(preset("selforg", alpha=a), mi=EMERGENT_MI, swing_s=EMERGENT_SWING_S, adaptation="budget",
-                    feedback=FeedbackParams(rule="tegotae", neighbour_gain=neighbour_gain_for(a)))
-        return uncoupled(p) if a == 0 else p
-    raise invalid("preset", "name", name, ", ".join(f"'{n}'" for n in PRESETS))
+
+    base: str | None
+    controller: tuple = ()
+    sim: tuple = ()
+    neighbour_ratio: float | None = None
+    about: str = ""
+
+
+REGISTRY: dict[str, Preset] = {
+    "thesis": Preset(None, about="the original as it ran (per-leg online kernel widths, inverted forward model, "
+                                 "all CPGs identical at (0, 0), the 15.6121 normalisation, the thesis network)"),
+    "corrected": Preset("thesis", controller=(
+        ("network", "corrected"),  # metric trajectories, centres over one period (bug 6)
+        ("online_kernel", "trained"),  # bug 2
+        ("forward_model.polarity", "intended"),  # bug 3
+        ("initial_phases", "random"),  # bug 5
+        ("force.normalisation", "tripod"),  # bug 13
+    ), about="the fixes of the original's discrepancies (§6), one field each"),
+    "selforg": Preset("corrected", controller=(
+        ("alpha", SELFORG_ALPHA), ("network", "aligned"), ("mi", 0.05), ("force.normalisation", "standing"),
+        ("gate.mode", "hold+reset"), ("gate.descent_m_s", 0.1), ("trajectory", "straight"),
+    ), sim=COMPLIANT_JOINTS, about="chapter 9's ingredients: straight strokes, the hold point at late stance, "
+                                   "per-leg force normalisation, the touch-down gate, compliant joints"),
+    "emergent": Preset("selforg", controller=(
+        ("alpha", EMERGENT_ALPHA), ("mi", EMERGENT_MI), ("swing_s", EMERGENT_SWING_S), ("adaptation", "budget"),
+        ("feedback.rule", "tegotae"),
+    ), sim=SOFT_FEET, neighbour_ratio=EMERGENT_NEIGHBOUR_RATIO,
+        about="chapter 10's operating point: Tegotae neighbour load, a fixed swing time, compliant feet"),
+}
+"""Every preset, by name (a new preset is one entry; the command line offers these names)."""
+
+PRESETS: tuple[str, ...] = tuple(REGISTRY)
+
+
+def chain(name: str) -> list[Preset]:
+    """The entries from the root preset down to ``name``."""
+    if name not in REGISTRY:
+        raise invalid("preset", "name", name, ", ".join(f"'{n}'" for n in PRESETS))
+    out = []
+    while name is not None:
+        out.insert(0, REGISTRY[name])
+        name = REGISTRY[name].base
+    return out
+
+
+def preset(name: str, alpha: float | str | None = None) -> ControllerParams:
+    """The controller half of the preset ``name`` (:data:`REGISTRY`).
+
+    Parameters
+    ----------
+    name : str
+        ``thesis``: the original as it ran. ``corrected``: its discrepancies fixed, one field each.
+        ``selforg``: chapter 9's ingredients and a fixed alpha of :data:`SELFORG_ALPHA` (meant for
+        compliant joints). ``emergent``: chapter 10's operating point: MI :data:`EMERGENT_MI`, a fixed
+        swing time :data:`EMERGENT_SWING_S` (the stance share falls with MI), the ``tegotae`` rule with
+        ``g = alpha x`` :data:`EMERGENT_NEIGHBOUR_RATIO`, alpha :data:`EMERGENT_ALPHA`, the error-budget
+        gain when adaptive, on compliant feet; ``alpha=0`` is its control, every load-driven coupling off
+        (own and neighbour feedback, the touch-down hold, reset and descent).
+    alpha : float, ADAPTIVE or None
+        None: the preset's own (adaptive for ``thesis`` and ``corrected``); a number: fixed;
+        :data:`ADAPTIVE`: adapted by the preset's ``adaptation`` rule.
+    """
+    entries = chain(name)
+    params = ControllerParams()
+    for entry in entries:
+        params = replaced(params, entry.controller, "preset")
+    own = params.alpha
+    if alpha is not None:
+        if alpha != ADAPTIVE:
+            check_in_range("preset", "alpha", alpha, 0.0, 10.0)
+        params = replace(params, alpha=alpha)
+    ratio = next((e.neighbour_ratio for e in reversed(entries) if e.neighbour_ratio is not None), None)
+    if ratio is None:
+        return params
+    if params.alpha == 0:
+        return uncoupled(params)
+    gain_of = own if params.alpha == ADAPTIVE else params.alpha
+    return replace(params, feedback=replace(params.feedback, neighbour_gain=neighbour_gain_for(gain_of, ratio)))
+
+
+def sim_changes(name: str) -> tuple:
+    """The dotted SimParams changes of the preset ``name``, its bases' first."""
+    return tuple(change for entry in chain(name) for change in entry.sim)
 
 
 def neighbour_gain_for(alpha: float, ratio: float = EMERGENT_NEIGHBOUR_RATIO) -> float:
     """The neighbour gain ``g = ratio x alpha`` (1/N) of a Tegotae cell, rounded to 6 decimals so that
     a cell's parameters (and its cache key) read the same wherever the gain is computed."""
     return round(alpha * ratio, 6)
+
+
+def neighbour_rule(gain: float, rule: str = "neighbour") -> tuple:
+    """The ControllerParams overrides of a neighbour-load rule at gain ``gain`` (chapter 9's cells)."""
+    return ("feedback.rule", rule), ("feedback.neighbour_gain", gain)
 
 
 def uncoupled(params: ControllerParams) -> ControllerParams:
@@ -79,14 +158,4 @@ def uncoupled(params: ControllerParams) -> ControllerParams:
 def with_overrides(params: ControllerParams, overrides) -> ControllerParams:
     """``params`` with ``(name, value)`` changes; a dotted name reaches into a group (``"gate.mode"``,
     ``"feedback.neighbour_gain"``). An unknown name is an error naming it."""
-    for name, value in overrides:
-        params = _replace_path(params, str(name).split("."), value, str(name))
-    return params
-
-
-def _replace_path(obj, path: list[str], value, full: str):
-    known = {f.name for f in fields(obj)}
-    if path[0] not in known or (len(path) > 1 and not is_dataclass(getattr(obj, path[0]))):
-        raise invalid("with_overrides", "name", full, f"a field of {type(obj).__name__} ({', '.join(sorted(known))})")
-    new = value if len(path) == 1 else _replace_path(getattr(obj, path[0]), path[1:], value, full)
-    return replace(obj, **{path[0]: new})
+    return replaced(params, overrides, "with_overrides")

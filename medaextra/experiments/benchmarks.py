@@ -1,5 +1,6 @@
-"""Benchmarks, each against a baseline run side by side in the same process: rollout ticks against
-bare physics stepping (:func:`benchmark`), the delta rule's per-sample loop against its
+"""Benchmarks, each against a baseline run side by side in the same process: the real closed loop
+against the physics engine's share of it and against bare stepping of the same model
+(:func:`tick_benchmark`), rollout ticks against bare physics stepping (:func:`benchmark`), the delta rule's per-sample loop against its
 vectorized form and the closed form (:func:`training_benchmark`), a seed's set-up and a cell's worker
 pool with and without what this process keeps between seeds (:func:`seed_benchmark`).
 """
@@ -12,7 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 from medaextra.body.trajectories import JointTrajectory
-from medaextra.control import cpg, networks
+from medaextra.control import cpg, networks, presets
 from medaextra.control.premotor import centre_phase, training_targets, window_sweep
 from medaextra.control.rbf import (
     THESIS_WINDOW,
@@ -23,7 +24,8 @@ from medaextra.control.rbf import (
     kernels,
     thesis_windows,
 )
-from medaextra.experiments.selforg import SelforgParams, run_seeds
+from medaextra.experiments.selforg import Cell, run_seeds
+from medaextra.experiments.walk import sim_for, walk
 from medaextra.sim.physics import SimParams
 from medaextra.sim.rollout import Hold, Playback, run
 from medaextra.sim.world import Simulator
@@ -65,6 +67,98 @@ def benchmark(ticks: int = 1000, repeats: int = 3, params: SimParams | None = No
         "real_time_factor_closed_loop": sim_s / best_closed,
         "real_time_factor_bare": sim_s / best_bare,
     }
+
+
+class _Clock:
+    """A rollout hook: wall time and the simulator's engine time from the first tick to the last."""
+
+    def __init__(self):
+        self.start = self.end = self.engine_start = self.engine_end = 0.0
+        self.ticks = 0
+
+    def before(self, k, t, sim, policy) -> None:
+        if k == 1:
+            self.engine_start, self.start = sim.engine_s, time.perf_counter()
+
+    def after(self, k, t, sim, obs) -> None:
+        self.end, self.engine_end, self.ticks = time.perf_counter(), sim.engine_s, k
+
+
+def tick_benchmark(preset: str = "emergent", seconds: float = 10.0, seed: int = 1, repeats: int = 3) -> dict:
+    """The real closed loop of a walk against the bare physics of the same model and settings.
+
+    Closed loop: :func:`medaextra.experiments.walk.walk` of the controller ``preset`` on the simulator
+    it is meant for (:func:`~medaextra.experiments.walk.sim_for`): each tick the controller (CPGs,
+    feedback, gate, networks, forward models, learner), the joint springs and the contact sums of every
+    physics substep, the observation and the recording. Timed from its first tick to its last (the
+    set-up before, the network and the world, is not part of a tick).
+
+    Two baselines, in the same process, interleaved with the closed loop ``repeats`` times (best of
+    each kept):
+
+    * ``engine``: the wall time spent inside pybullet's ``stepSimulation`` during that same walk
+      (:attr:`Simulator.engine_s <medaextra.sim.world.Simulator.engine_s>`): the same steps, contacts
+      and bodies, so ``ratio = engine / closed`` is the share of a tick that is physics and
+      ``1 - ratio`` what Python adds per tick;
+    * ``bare``: as many ``stepSimulation`` calls on a fresh world of the same settings with nothing
+      in between (:meth:`~medaextra.sim.world.Simulator.step_bare`). Its robot stands on the stiff
+      servo; with compliant joints it has no spring (the springs are applied from Python), so it sags
+      onto the floor and its contacts differ from a walk's: a second view, not the criterion.
+
+    Returns
+    -------
+    dict
+        ``ticks``, ``physics_steps``, ``closed_s``, ``engine_s``, ``bare_s`` (best of ``repeats``),
+        ``tick_ms`` (closed loop per control tick), ``ratio`` (engine / closed), ``ratio_bare``
+        (bare / closed), ``python_share`` (1 - ratio), ``real_time_factor``, ``preset``, ``seconds``,
+        ``seed``.
+    """
+    check_int("tick_benchmark", "repeats", repeats, 1, 100)
+    params, sim = presets.preset(preset), sim_for(preset)
+    walk(params, seconds=min(seconds, 0.5), seed=seed, sim=sim)  # the network and caches, outside the timing
+    best = {"closed": np.inf, "engine": np.inf, "bare": np.inf}
+    ticks = 0
+    for _ in range(repeats):
+        clock = _Clock()
+        walk(params, seconds=seconds, seed=seed, sim=sim, hooks=(clock,))
+        ticks = clock.ticks
+        best["closed"] = min(best["closed"], clock.end - clock.start)
+        best["engine"] = min(best["engine"], clock.engine_end - clock.engine_start)
+        with Simulator(replace(sim, mode="free", on_failure="flag")) as world:
+            world.step()
+            before = world.engine_s
+            world.step_bare(ticks)
+            best["bare"] = min(best["bare"], world.engine_s - before)
+    steps = ticks * sim.substeps
+    return {"preset": preset, "seconds": float(seconds), "seed": int(seed), "ticks": ticks, "physics_steps": steps,
+            "closed_s": best["closed"], "engine_s": best["engine"], "bare_s": best["bare"],
+            "tick_ms": 1e3 * best["closed"] / ticks, "ratio": best["engine"] / best["closed"],
+            "ratio_bare": best["bare"] / best["closed"], "python_share": 1.0 - best["engine"] / best["closed"],
+            "real_time_factor": ticks * sim.control_dt_s / best["closed"]}
+
+
+TICK_RATIO_TARGET: float = 0.85
+"""The book's target for :func:`tick_benchmark`'s ``ratio`` (design choice): physics at least 85 % of a
+closed-loop tick, Python at most 15 %."""
+
+
+def tick_verdict(result: dict, target: float = TICK_RATIO_TARGET) -> str:
+    """Whether a :func:`tick_benchmark` result meets the ``ratio`` target, as a phrase for the book that
+    names the target and the distance to it: "falls short of the book's target, a ratio of at least 0.85
+    (Python at most 15 % of a tick), by 0.31", or "reaches ..., with 0.02 to spare"."""
+    gap = target - result["ratio"]
+    python = (1 - target) * 100
+    goal = f"the book's target, a ratio of at least {target:.2f} (Python at most {python:.0f} % of a tick)"
+    return f"falls short of {goal}, by {gap:.2f}" if gap > 0 else f"reaches {goal}, with {-gap:.2f} to spare"
+
+
+def describe_tick(result: dict, repeats: int) -> str:
+    """Two lines for ``medaextra robot tick``: the tick's time and the physics' share of it."""
+    r = result
+    return (f"{r['preset']}, {r['seconds']:g} s, best of {repeats}: {r['tick_ms']:.3f} ms per control tick "
+            f"({r['real_time_factor']:.1f}x real time)\n"
+            f"physics inside the loop {r['engine_s']:.3f} s of {r['closed_s']:.3f} s: ratio {r['ratio']:.2f} "
+            f"(Python {r['python_share']:.0%} of a tick); bare stepping {r['bare_s']:.3f} s (ratio {r['ratio_bare']:.2f})")
 
 
 def training_benchmark(traj: JointTrajectory, params: RBFParams | None = None, repeats: int = 3) -> dict:
@@ -128,7 +222,7 @@ def seed_benchmark(seconds: float = 10.0, seeds: int = 4, repeats: int = 2, pres
     """
     check_int("seed_benchmark", "seeds", seeds, 1, 100)
     check_int("seed_benchmark", "repeats", repeats, 1, 100)
-    params = SelforgParams(preset=preset, seconds=seconds)
+    params = Cell(preset=preset, seconds=seconds)
     cp = params.controller_params()
     net = networks.network_for(cp)
     angle = np.linspace(0.0, 20.0, 1000)[:, None] + np.linspace(0.0, 3.0, 6)

@@ -3,10 +3,12 @@
 * :func:`ik_against_pybullet` - the package's IK, applied in pybullet, puts pybullet's own foot
   links on the targets.
 * :func:`standing` - the robot released on the floor in the start pose: height, foot loads and
-  the static joint torques against the 30 N m actuator limit, per mass model.
-* :func:`replay` - joint trajectories played open loop on the held robot; how far the feet stray.
-* :func:`servo_step` - one joint's step response.
+  the static joint torques against the 30 N m actuator limit, per mass model (:func:`standing_table`).
+* :func:`replay` - joint trajectories played open loop on the held robot; how far the feet stray
+  (:func:`replay_table`).
+* :func:`servo_step` - one joint's step response (:func:`step_remaining`).
 * :func:`solver_study` - the open-loop walk and the standing robot at several solver settings.
+* :func:`model_numbers` - the model's constants that chapter 3 quotes (masses, poses, servo, physics).
 * :func:`robot_check` - all of them and the speed benchmark
   (:func:`medaextra.experiments.benchmarks.benchmark`), as ``medaextra robot check`` prints them.
 """
@@ -16,11 +18,14 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
+import pandas as pd
 
-from medaextra.body.kinematics import forward, inverse
+from medaextra.body import trajectories
+from medaextra.body.kinematics import STANDING_DEPTH_M, forward, inverse, start_pose
 from medaextra.body.masses import MASS_MODELS
-from medaextra.body.robot import RobotGeometry
+from medaextra.body.robot import BODY_LENGTH_M, RobotGeometry
 from medaextra.body.trajectories import JointTrajectory, metric_trajectories
+from medaextra.body.urdf import body_inertia
 from medaextra.control.cpg import period
 from medaextra.data.footloops import analyse_recording
 from medaextra.experiments.benchmarks import benchmark
@@ -121,6 +126,31 @@ def standing(masses: str = "thesis", seconds: float = 3.0, params: SimParams | N
                     drift_m=float(np.linalg.norm(tr.base_pos[-1, :2] - first.base_pos[:2])))
 
 
+def standing_table(standings: list[Standing]) -> pd.DataFrame:
+    """The standing robots side by side, one column per mass model: body height (m), the largest static
+    joint torque (N m), the share of the weight the feet carry, roll and pitch (deg) and each foot's
+    load (N)."""
+    return pd.DataFrame({
+        s.masses: {"body height [m]": s.body_height_m, "max |torque| [N m]": s.max_torque_nm,
+                   "weight carried by the feet": s.load_share, "roll [deg]": s.roll_pitch_deg[0],
+                   "pitch [deg]": s.roll_pitch_deg[1],
+                   **{f"{leg} load [N]": f for leg, f in zip(LEGS, s.foot_force_n)}}
+        for s in standings
+    })
+
+
+def standing_numbers(standings: list[Standing], torque_limit_nm: float) -> dict:
+    """What chapter 3 says of the standing robots (``standings``: the thesis masses first, then the
+    insect masses): ``tau_thesis`` and ``tau_insect`` (the largest static joint torque, N m),
+    ``insect_torque_ratio`` (``torque_limit_nm`` over the insect masses' largest torque) and ``mid_share``
+    (the share of the thesis robot's foot loads on its two mid legs)."""
+    thesis, insect = standings
+    force = thesis.foot_force_n
+    return {"tau_thesis": thesis.max_torque_nm, "tau_insect": insect.max_torque_nm,
+            "insect_torque_ratio": torque_limit_nm / insect.max_torque_nm,
+            "mid_share": (force[1] + force[4]) / force.sum()}
+
+
 @dataclass(frozen=True)
 class Replay:
     """Open-loop replay of a joint trajectory on the held robot, over the measured cycles.
@@ -175,6 +205,14 @@ def replay(traj: JointTrajectory, period_s: float, cycles: int = 3, settle_cycle
                   error_mm=np.linalg.norm(tr.feet - tgt_feet, axis=-1) * 1000.0)
 
 
+def replay_table(replays: dict[str, dict[float, Replay]]) -> pd.DataFrame:
+    """RMS foot error of the right legs (mm) per replay, one row per (preset, cycle duration) of
+    ``replays`` (preset -> {period_s: Replay}), in their order."""
+    rows = {(name, f"{per:.3f} s"): dict(zip([f"{leg} RMSE [mm]" for leg in LEGS[:3]], r.rmse_mm[:3]))
+            for name, by_period in replays.items() for per, r in by_period.items()}
+    return pd.DataFrame(rows).T
+
+
 def servo_step(step_rad: float = 0.6, seconds: float = 0.3, joint: tuple[int, int] = (1, 0),
                params: SimParams | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Step response of one joint of the held robot (default RM TC) to a target jump of ``step_rad``.
@@ -195,13 +233,21 @@ def servo_step(step_rad: float = 0.6, seconds: float = 0.3, joint: tuple[int, in
     return tr.t, tr.q[:, leg, j] - q0, tr.qd[:, leg, j]
 
 
+def step_remaining(t: np.ndarray, q: np.ndarray, step_rad: float, at_s: float) -> float:
+    """The share of a step (``q`` of :func:`servo_step` against its times ``t``) still to go at ``at_s``
+    seconds: 1 at the start, 0 once the joint is there."""
+    return float(1 - q[t >= at_s - 1e-9][0] / step_rad)
+
+
 def solver_study(traj: JointTrajectory, settings: list[tuple[int, float]], period_s: float = 0.8,
-                 seconds: float = 6.0, masses: str = "thesis") -> list[dict]:
+                 seconds: float = 6.0, masses: str = "thesis") -> pd.DataFrame:
     """The open-loop tripod walk and the standing robot at several (solver iterations, physics dt).
 
-    Each setting keeps a 10 ms control tick (``substeps = 0.01 / dt``). Returns one record per
-    setting with forward distance, final yaw, mean contact fraction, standing height and the
-    closed-loop real-time factor.
+    Each setting keeps a 10 ms control tick (``substeps = 0.01 / dt``). Returns one row per setting, in
+    the order given: ``solver_iterations``, ``physics_dt_ms``, forward distance (``forward_m``), final
+    yaw (``yaw_deg``), mean contact fraction, standing height, the largest static torque, the closed
+    loop's real-time factor (:func:`~medaextra.experiments.benchmarks.benchmark`) and whether the walk
+    fell.
     """
     rows = []
     for iterations, dt in settings:
@@ -214,7 +260,64 @@ def solver_study(traj: JointTrajectory, settings: list[tuple[int, float]], perio
                      "yaw_deg": float(np.degrees(w.rpy[-1, 2])), "contact_fraction": float(w.contact.mean()),
                      "standing_height_m": st.body_height_m, "max_static_torque_nm": st.max_torque_nm,
                      "real_time_factor": bench["real_time_factor_closed_loop"], "fell": w.failure is not None})
-    return rows
+    return pd.DataFrame(rows)
+
+
+def solver_setting(study: pd.DataFrame, params: SimParams) -> pd.Series:
+    """The row of a :func:`solver_study` at the solver iterations and physics step of ``params``.
+
+    Raises
+    ------
+    ValueError
+        The study has no such row; the message names the setting.
+    """
+    row = study[(study.solver_iterations == params.solver_iterations)
+                & (study.physics_dt_ms == params.physics_dt_s * 1000)]
+    if row.empty:
+        raise ValueError(f"solver_setting: the study has no row at {params.solver_iterations} iterations and "
+                         f"{params.physics_dt_s * 1000:g} ms")
+    return row.iloc[0]
+
+
+def model_numbers(geometry: RobotGeometry | None = None, params: SimParams | None = None) -> dict:
+    """The robot model's constants, as chapter 3 quotes them, one record (floats, and arrays per segment).
+
+    Keys: ``com_ahead_mm`` (the body's centre of mass ahead of the abdomen centre, thesis masses),
+    ``thesis_kg`` / ``insect_kg`` (total masses), ``feet_share`` (the thesis masses' share in the feet),
+    ``torque_limit`` (N m); the scene's initial pose per segment (fore, mid, hind): ``init_tc``,
+    ``init_ctr``, ``init_fti`` (deg) and ``init_depths`` (foot depth below the body axis, m); the start
+    pose's ``start_ctr`` (deg), ``start_depth`` (m) and ``clearance_mm`` (release height above the floor);
+    the servo: ``servo_rate`` (s⁻¹), ``servo_vmax`` (rad/s), ``servo_vmax_deg`` (deg/s), ``position_gain``
+    (pybullet's positionGain), ``servo_tau_ms`` (its time constant); physics: ``physics_dt_ms``,
+    ``substeps``, ``tick_ms``, ``solver_default`` (iterations); the thesis recording (§2.2, §2.5):
+    ``path_speed`` (m/s), ``n_control``, ``record_ms``, ``n_target``; ``body_length_mm``.
+    """
+    geo, p = geometry or RobotGeometry(), params or SimParams()
+    act, init = p.actuation, np.degrees(geo.initial_pose[:3])
+    thesis, insect = MASS_MODELS["thesis"], MASS_MODELS["insect"]
+    return {
+        "com_ahead_mm": body_inertia(geo, thesis).com_m[0] * 1e3, "thesis_kg": thesis.total_kg,
+        "insect_kg": insect.total_kg, "feet_share": thesis.feet_fraction, "torque_limit": act.max_torque_nm,
+        "init_tc": init[:, 0], "init_ctr": init[:, 1], "init_fti": init[:, 2],
+        "init_depths": -forward(geo.initial_pose, geo)[:3, 2], "start_ctr": np.degrees(start_pose(geo)[:3, 1]),
+        "start_depth": STANDING_DEPTH_M, "clearance_mm": p.release_clearance_m * 1e3,
+        "servo_rate": act.position_rate_per_s, "servo_vmax": act.max_velocity_rad_s,
+        "servo_vmax_deg": np.degrees(act.max_velocity_rad_s), "position_gain": act.position_rate_per_s * p.physics_dt_s,
+        "servo_tau_ms": 1e3 / act.position_rate_per_s, "physics_dt_ms": p.physics_dt_s * 1e3, "substeps": p.substeps,
+        "tick_ms": p.control_dt_s * 1e3, "solver_default": p.solver_iterations,
+        "path_speed": trajectories.PATH_SPEED_M_S, "n_control": trajectories.N_CONTROL,
+        "record_ms": trajectories.RECORD_DT_S * 1e3, "n_target": trajectories.N_TARGET,
+        "body_length_mm": BODY_LENGTH_M * 1e3,
+    }
+
+
+def solver_numbers(study: pd.DataFrame, params: SimParams) -> dict:
+    """The setting of ``params`` in a :func:`solver_study` against the study's first row, the reference:
+    ``solver_default_rtf`` (its closed loop's real-time factor), ``solver_walk_dev`` (|its walk distance /
+    the reference's - 1|) and ``solver_ref`` (the reference setting, as text)."""
+    ref, here = study.iloc[0], solver_setting(study, params)
+    return {"solver_default_rtf": here.real_time_factor, "solver_walk_dev": abs(here.forward_m / ref.forward_m - 1),
+            "solver_ref": f"{int(ref.solver_iterations)} iterations at {ref.physics_dt_ms:g} ms"}
 
 
 def leg_dict(values: np.ndarray, digits: int = 3) -> dict[str, float]:

@@ -1,13 +1,122 @@
-"""Reaching a running Dask scheduler without hanging on a peer that is not one.
+"""Where an experiment's seeds run: from the cache, on worker processes, or on a Dask cluster.
 
-:func:`connect_scheduler` is how :func:`medaextra.experiments.selforg.run_seeds` (``scheduler=ADDRESS``)
-connects: bounded in time whatever answers at the address, and a clear :class:`ValueError` naming the
-option and the address for anything that is not a scheduler.
+:func:`cached_seeds` is the per-seed loop of :func:`medaextra.experiments.selforg.run_seeds` and
+:func:`medaextra.experiments.replicates.walk_seeds`: each seed's record from a
+:class:`medaextra.cache.ResultCache` when it holds one, the others computed by :func:`compute` and
+stored. :func:`compute` maps a function over the seeds on this machine's worker processes
+(:func:`medaextra.workers.run_parallel`, ``jobs`` of them) or, with a scheduler (``scheduler=`` or else
+``MEDAEXTRA_DASK``, :func:`medaextra.settings.dask_scheduler`), on a Dask cluster: ``"local"`` starts
+one for the call with ``jobs`` workers, an address connects to a running one. The seeds are
+independent, seeded and synchronous, so the results are the same on either, whatever the number of
+workers.
+
+:func:`connect_scheduler` reaches a running scheduler bounded in time whatever answers at the address,
+with a clear :class:`ValueError` naming the option and the address for anything that is not a scheduler.
 """
 
 from __future__ import annotations
 
+import numbers
+import warnings
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+
+from medaextra.cache import CacheWarning, ResultCache
+from medaextra.settings import DASK_ENV, dask_scheduler
 from medaextra.validation import check_finite, invalid
+from medaextra.workers import capped_jobs, run_parallel
+
+
+def cached_seeds(seeds: list[int], compute_seeds: Callable[[list[int]], list], cache: ResultCache | None,
+                 namespace: str, key: dict, validate: Callable | None = None) -> list:
+    """Each seed's record, in the order of ``seeds``: the cache's (under ``{**key, "seed": seed}``) when
+    it holds one that ``validate(seed)`` accepts, else computed.
+
+    ``compute_seeds(todo)`` returns one ``(fingerprint, record)`` per seed of ``todo``: the fingerprint
+    of the code that computed it, as the process that ran it has that code (the one ``cache`` is keyed
+    by, or None), and a JSON record. A record computed on other code than this process's (the package
+    changed during the run, or a remote worker has another checkout) is returned but not stored, with a
+    :class:`~medaextra.cache.CacheWarning`. A cache that cannot be written is an error before any seed
+    is computed.
+    """
+    found = ({s: cache.get(namespace, {**key, "seed": s}, validate=validate(s) if validate else None)
+              for s in seeds} if cache else {})
+    todo = [s for s in seeds if found.get(s) is None]
+    if cache and todo:
+        cache.check_writable()  # before the work: a cache that cannot keep the results is an error now
+    fresh = dict(zip(todo, compute_seeds(todo))) if todo else {}
+    for s, (fingerprint, record) in fresh.items():
+        if cache and fingerprint == cache.fingerprint:
+            cache.put(namespace, {**key, "seed": s}, record)
+        elif cache:
+            warnings.warn(f"seed {s} ran on other code than this process (the package changed during the run, or "
+                          "a Dask worker runs another version): its result is not cached", CacheWarning, stacklevel=3)
+    return [found[s] if found.get(s) is not None else fresh[s][1] for s in seeds]
+
+
+def compute(fn: Callable, seeds: list[int], jobs: int | None = None, scheduler: str | None = None,
+            timeout_s: float = 10.0, owner: str = "run_seeds") -> list:
+    """``[fn(seed) for seed in seeds]`` on worker processes or a Dask cluster, in the order of ``seeds``.
+
+    Parameters
+    ----------
+    fn : callable
+        Importable (a module-level function, or a :func:`functools.partial` of one): it runs in other
+        processes.
+    seeds : list of int
+    jobs : int or None
+        Worker processes (:func:`medaextra.workers.run_parallel`, capped at the cores; None:
+        :func:`medaextra.workers.default_jobs`), or the workers of a ``"local"`` Dask cluster; not used
+        with a scheduler's address.
+    scheduler : None, ``"local"`` or a Dask scheduler address
+        None: ``MEDAEXTRA_DASK`` if it is set (:func:`medaextra.settings.dask_scheduler`), else the
+        worker processes.
+    timeout_s : float
+        How long to try to reach a scheduler at an address, s.
+    owner : str
+        The function named in errors (``run_seeds.jobs``, ``walk_seeds.scheduler``, ...).
+
+    Raises
+    ------
+    ValueError
+        A bad ``jobs`` or ``MEDAEXTRA_DASK``, Dask not installed, or no scheduler at the address (naming
+        ``MEDAEXTRA_DASK`` when the address came from there).
+    """
+    if jobs is not None and (not isinstance(jobs, numbers.Integral) or isinstance(jobs, bool) or jobs < 1):
+        raise invalid(owner, "jobs", jobs, "None (MEDAEXTRA_JOBS, else the cores) or a whole number >= 1")
+    from_env = scheduler is None
+    if from_env:
+        scheduler = dask_scheduler()
+    if scheduler is None:
+        return run_parallel(fn, seeds, jobs)
+    with _client(scheduler, jobs, timeout_s, owner, from_env) as client:
+        return client.gather(client.map(fn, list(seeds), pure=False))
+
+
+@contextmanager
+def _client(scheduler: str, jobs: int | None, timeout_s: float, owner: str, from_env: bool) -> Iterator:
+    """A Dask client of ``scheduler``: a cluster started for the block (``"local"``) or a running one."""
+    def named(exc: ValueError) -> ValueError:  # the caller passed no scheduler: say where it came from
+        if not from_env:
+            return exc
+        return ValueError(f"{exc} (the scheduler that {DASK_ENV} names; unset it to use worker processes)")
+
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise named(invalid(owner, "scheduler", scheduler, "None: Dask is not installed (pip install "
+                            "'medaextra[cluster]')")) from None
+    if scheduler == "local":
+        with LocalCluster(n_workers=capped_jobs(jobs)[0], threads_per_worker=1, processes=True,
+                          dashboard_address=None) as cluster, Client(cluster, set_as_default=False) as client:
+            yield client
+        return
+    try:
+        client = connect_scheduler(scheduler, timeout_s, owner=owner)
+    except ValueError as exc:
+        raise named(exc) from None
+    with client:
+        yield client
 
 
 def connect_scheduler(address: str, timeout_s: float, owner: str = "run_seeds"):

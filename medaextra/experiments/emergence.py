@@ -1,7 +1,7 @@
 """Chapter 10: does a gait emerge on the body? The cells of the study, the scan's criterion, the
 distances to the targets.
 
-A cell is a :class:`~medaextra.experiments.selforg.SelforgParams` of the ``emergent`` preset
+A cell is a :class:`~medaextra.experiments.selforg.Cell` of the ``emergent`` preset
 (:func:`medaextra.control.presets.preset`) with one or two changes (:func:`cell`); the functions here
 take ``{name: SelforgResult}`` dicts, as :mod:`medaextra.experiments.study` does.
 """
@@ -13,13 +13,14 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
-from medaextra.analysis.gait import CLASS_DISTANCE_MAX, mirror_phases, phase_distance
+from medaextra.analysis.gait import CLASS_DISTANCE_MAX, TEMPLATES, mirror_phases, phase_distance
 from medaextra.body.trajectories import straight_line_trajectories
+from medaextra.control.controller import ADAPTIVE
 from medaextra.control.presets import EMERGENT_ALPHA, EMERGENT_NEIGHBOUR_RATIO, neighbour_gain_for, preset
 from medaextra.experiments.results import CLEAN_TARGET, SelforgResult
-from medaextra.experiments.selforg import SelforgParams
+from medaextra.experiments.selforg import Cell
 from medaextra.experiments.walk import open_loop_walk, sim_for
-from medaextra.validation import check_in_range
+from medaextra.validation import check_in_range, invalid
 
 SECONDS: float = 30.0  # chapter 10: simulated time per seed (27 s, about 60 cycles at MI 0.1, after the onset)
 ONSET_S: float = 3.0  # feedback starts (ControllerParams.learning_start_s)
@@ -42,20 +43,22 @@ TARGET_DISABLE_CYCLES: float = 10.0
 TARGET_ROBUST_SHARE: float = 0.8
 
 
-def cell(alpha: float | None = EMERGENT_ALPHA, ratio: float = EMERGENT_NEIGHBOUR_RATIO, mi: float | None = None,
-         seconds: float = SECONDS, overrides: tuple = (), **changes) -> SelforgParams:
-    """An ``emergent`` cell: own-load gain ``alpha`` (None: the error-budget gain; 0: the uncoupled
-    control) and neighbour gain ``g = ratio x alpha`` (``ratio x EMERGENT_ALPHA`` when adaptive; not set
-    for the control, whose neighbour gain is 0), at ``mi`` (None: the preset's); further
-    :class:`SelforgParams` ``changes`` and ControllerParams ``overrides``."""
+def cell(alpha: float | str = EMERGENT_ALPHA, ratio: float = EMERGENT_NEIGHBOUR_RATIO, mi: float | None = None,
+         seconds: float = SECONDS, overrides: tuple = (), **changes) -> Cell:
+    """An ``emergent`` cell: own-load gain ``alpha`` (:data:`~medaextra.control.controller.ADAPTIVE`: the
+    error-budget gain; 0: the uncoupled control) and neighbour gain ``g = ratio x alpha`` (``ratio x
+    EMERGENT_ALPHA`` when adaptive; not set for the control, whose neighbour gain is 0), at ``mi`` (None:
+    the preset's); further :class:`~medaextra.experiments.selforg.Cell` ``changes`` and ControllerParams
+    ``overrides``."""
     check_in_range("cell", "ratio", ratio, 0.0, 100.0)
+    if alpha is None:
+        raise invalid("cell", "alpha", alpha, "a number or ADAPTIVE ('adaptive'); None does not mean adaptive")
     gain = () if alpha == 0 else (("feedback.neighbour_gain",
-                                   neighbour_gain_for(EMERGENT_ALPHA if alpha is None else alpha, ratio)),)
-    return SelforgParams(preset="emergent", alpha=alpha, mi=mi, seconds=seconds, overrides=gain + tuple(overrides),
-                         **changes)
+                                   neighbour_gain_for(EMERGENT_ALPHA if alpha == ADAPTIVE else alpha, ratio)),)
+    return Cell(preset="emergent", alpha=alpha, mi=mi, seconds=seconds, overrides=gain + tuple(overrides), **changes)
 
 
-def scan_cells(seconds: float = SECONDS, mi: float | None = None) -> dict[tuple[float, float], SelforgParams]:
+def scan_cells(seconds: float = SECONDS, mi: float | None = None) -> dict[tuple[float, float], Cell]:
     """The (alpha, ratio) grid of :data:`SCAN_ALPHAS` x :data:`SCAN_RATIOS`."""
     return {(a, r): cell(alpha=a, ratio=r, mi=mi, seconds=seconds) for a in SCAN_ALPHAS for r in SCAN_RATIOS}
 
@@ -153,3 +156,142 @@ def keeps_pattern(result: SelforgResult, reference: np.ndarray | None, tolerance
             d = min(phase_distance(v.pattern, reference), phase_distance(mirror_phases(v.pattern), reference))
             hits += d <= tolerance
     return hits / len(result.seeds)
+
+
+# ---- the chapter's tables, from its cells ----
+
+HEAT_MEASURES: dict = {
+    "locked on the shared pattern (the criterion)": score,
+    "largest shared pattern": lambda r: r.agreement("measured").cluster_fraction,
+    "distance to nearest template [cycles]": lambda r: r.median_class_distance("measured"),
+    "speed [BL/s]": lambda r: r.aggregate["mean_speed_bl_s"],
+}
+"""The scan's heat maps: title -> measure of a cell."""
+
+
+def heat_maps(scan: dict) -> dict[str, pd.DataFrame]:
+    """:func:`heat` of every :data:`HEAT_MEASURES` over the (alpha, ratio) scan."""
+    return {title: heat(scan, measure) for title, measure in HEAT_MEASURES.items()}
+
+
+def nearest(cells: dict, key: tuple) -> tuple:
+    """The key of ``cells`` nearest to ``key`` (sum of absolute differences): the scan's cell of a preset."""
+    return min(cells, key=lambda k: sum(abs(a - b) for a, b in zip(k, key)))
+
+
+def mi_table(coupled: dict, control: dict) -> pd.DataFrame:
+    """Per MI the coupled cell and the uncoupled control (``{mi: result}`` each): locking, the largest
+    shared pattern, class, convergence, distance to a template, speed and falls."""
+    rows = {}
+    for mi in coupled:
+        for name, r in ((f"emergent, MI {mi:g}", coupled[mi]), (f"alpha = 0 control, MI {mi:g}", control[mi])):
+            a = r.agreement("measured")
+            rows[name] = {"locked": a.fraction_locked, "largest shared pattern": a.cluster_fraction,
+                          "locked on it": r.locked_in_cluster("measured"), "canonical class": a.majority_class or "-",
+                          "in that class": a.majority_fraction, "median convergence [cycles]": a.median_convergence_cycles,
+                          "distance to template [cycles]": r.median_class_distance("measured"),
+                          "speed [BL/s]": r.aggregate["mean_speed_bl_s"], "falls": r.aggregate["falls"]}
+    return pd.DataFrame(rows).T
+
+
+def adaptive_row(result: SelforgResult) -> dict:
+    """One row of the adaptive-gain table: the criterion, the class and its share, the final alpha, motion."""
+    c, f = class_share(result)
+    return {"locked on the shared pattern": score(result), "canonical class": c or "-", "in it": f,
+            "mean final alpha": float(result.alpha_final().mean()), "speed [BL/s]": result.aggregate["mean_speed_bl_s"],
+            "falls": result.aggregate["falls"]}
+
+
+def tripod_offsets(pattern: np.ndarray | None) -> np.ndarray | None:
+    """Each leg's offset (cycles, in [-0.5, 0.5)) of a shared pattern from the tripod template."""
+    return None if pattern is None else np.mod(pattern - np.asarray(TEMPLATES["tripod"]) + 0.5, 1.0) - 0.5
+
+
+ANTIPHASE_PAIRS: tuple = ((0, 3), (1, 4), (2, 5), (4, 5), (1, 2))
+"""Leg pairs (LEGS indices) a tripod keeps in antiphase: the contralateral pairs and, per side, middle and hind."""
+
+
+def antiphase_errors(pattern: np.ndarray | None) -> list[float] | None:
+    """How far (cycles) each pair of :data:`ANTIPHASE_PAIRS` is from antiphase in a shared pattern."""
+    return None if pattern is None else [abs(np.mod(pattern[i] - pattern[j], 1.0) - 0.5) for i, j in ANTIPHASE_PAIRS]
+
+
+def robustness_table(reference: SelforgResult, cells: dict, pattern: np.ndarray | None) -> pd.DataFrame:
+    """Per perturbed cell (and the level-floor ``reference`` first): the share of seeds keeping the
+    reference ``pattern`` (:func:`keeps_pattern`), falls and speed."""
+    rows = {}
+    for name, r in {"level floor (reference)": reference, **cells}.items():
+        rows[name] = {"keeps the pattern": keeps_pattern(r, pattern), "falls": r.aggregate["falls"],
+                      "speed [BL/s]": r.aggregate["mean_speed_bl_s"]}
+    return pd.DataFrame.from_dict(rows, orient="index")  # falls stay counts
+
+
+# ---- the targets, as data ----
+
+TARGETS: tuple[tuple[str, float, bool], ...] = (
+    ("clean footfalls: worst leg's share of one-swing cycles", CLEAN_TARGET, True),
+    ("measured minus commanded duty: largest |error|", TARGET_DUTY_ERROR, False),
+    ("emergence: share of seeds in one canonical class", TARGET_CLASS_SHARE, True),
+    ("emergence: median convergence after the onset [cycles]", TARGET_CONVERGENCE_CYCLES, False),
+    ("control: largest share in one canonical class", TARGET_CONTROL_SHARE, False),
+    ("gaits with speed: MI values with a class in >= 80 % of seeds", 2, True),
+    ("duty factor falls with MI (1 = yes)", 1, True),
+    ("straight walking: share of seeds under 1°/s", TARGET_STRAIGHT_SHARE, True),
+    ("speed at the operating point [BL/s]", TARGET_SPEED_BL_S, True),
+    ("cost of transport / open-loop tripod", TARGET_COT_RATIO, False),
+    ("falls (all cells above)", 0, False),
+    ("adaptive: worst share in one canonical class over MI", TARGET_CLASS_SHARE, True),
+    ("knock: median cycles to return", TARGET_KNOCK_CYCLES, False),
+    ("middle leg disabled: median cycles to relock", TARGET_DISABLE_CYCLES, False),
+    ("robust: worst share keeping the pattern", TARGET_ROBUST_SHARE, True),
+)
+"""The emergence study's targets: (name, required value, whether larger is better), in table order."""
+
+ROBUST_TARGET_EXCLUDES: tuple[str, ...] = ("level floor (reference)", "knock LF half a cycle", "RM disabled")
+"""Rows of the robustness table the robust target leaves out (the reference, and the two with their own target)."""
+
+
+def target_table(measured: dict) -> pd.DataFrame:
+    """The rows of :data:`TARGETS` that ``measured`` ({name: value or None}) has, as :func:`target` rows
+    indexed by name: measured, required, met, distance."""
+    unknown = set(measured) - {name for name, _, _ in TARGETS}
+    if unknown:
+        raise invalid("target_table", "measured", sorted(unknown), "names of TARGETS")
+    rows = [target(name, measured[name], required, larger) for name, required, larger in TARGETS if name in measured]
+    return pd.DataFrame(rows).set_index("target")
+
+
+def measured_targets(here: SelforgResult, control: SelforgResult, classes: dict, duty_means: np.ndarray,
+                     cot_ratio: float | None, falls: int, adaptive: dict, knock_cycles: float | None,
+                     relock_cycles: float | None, robust: pd.DataFrame) -> dict:
+    """What the chapter measured for each of :data:`TARGETS`.
+
+    Parameters
+    ----------
+    here, control : the operating point's cell and its uncoupled control
+    classes : {mi: (class, share)} of the coupled cells across MI (:func:`class_share`)
+    duty_means : array, shape (n_mi,), the measured stance share per MI, in MI order
+    cot_ratio : the operating point's cost of transport over the open-loop tripod's
+    falls : falls over the cells the chapter reports
+    adaptive : {mi: result} of the adaptive gain across MI
+    knock_cycles, relock_cycles : median recovery of the knock and the disabled-leg cells
+    robust : :func:`robustness_table`
+    """
+    fs = here.footfall_summary()
+    kept = [v for k, v in robust["keeps the pattern"].items() if k not in ROBUST_TARGET_EXCLUDES]
+    out = {
+        TARGETS[0][0]: None if fs["clean_share"] is None else min(fs["clean_share"]),
+        TARGETS[1][0]: None if fs["duty_error"] is None else float(np.max(np.abs(fs["duty_error"]))),
+        TARGETS[2][0]: class_share(here)[1],
+        TARGETS[3][0]: here.agreement("measured").median_convergence_cycles,
+        TARGETS[4][0]: class_share(control)[1],
+        TARGETS[5][0]: len({c for c, f in classes.values() if c and f >= TARGET_SPEED_CLASS_SHARE}),
+        TARGETS[6][0]: float(np.all(np.diff(duty_means) < 0)),
+        TARGETS[7][0]: here.straight_fraction(ONSET_S), TARGETS[8][0]: here.aggregate["mean_speed_bl_s"],
+        TARGETS[9][0]: cot_ratio, TARGETS[10][0]: falls,
+        TARGETS[11][0]: min(class_share(r)[1] for r in adaptive.values()),
+        TARGETS[12][0]: knock_cycles, TARGETS[13][0]: relock_cycles,
+    }
+    if kept:
+        out[TARGETS[14][0]] = min(kept)
+    return out

@@ -175,6 +175,32 @@ class Sweep:
                  "command_rmse_mm": round(float(r.command_rmse_mm[i]), 3)}
                 for r in self.runs for i, leg in enumerate(LEGS)]
 
+    def median_mm(self, k: int) -> float:
+        """Median foot error of the right legs after the settling time at the ``k``-th MI of the sweep, mm."""
+        r = self.runs[k]
+        return float(np.median(r.error_mm[r.settle_ticks:, :3]))
+
+    def rms_mm(self, k: int, kind: str = "foot") -> float:
+        """RMS error at the ``k``-th MI of the sweep, mean of the right legs, mm: of the foot
+        (``kind="foot"``, :attr:`SweepRun.rmse_mm`) or of the foot the commanded angles would give
+        (``"command"``, :attr:`SweepRun.command_rmse_mm`)."""
+        check_choice("Sweep.rms_mm", "kind", kind, ("foot", "command"))
+        r = self.runs[k]
+        return float((r.command_rmse_mm if kind == "command" else r.rmse_mm)[:3].mean())
+
+    def index_of(self, mi: float) -> int:
+        """The position of MI ``mi`` among the sweep's runs.
+
+        Raises
+        ------
+        ValueError
+            The sweep did not run that MI; the message lists the MI values it ran.
+        """
+        mis = [r.mi for r in self.runs]
+        if mi not in mis:
+            raise invalid("Sweep.index_of", "mi", mi, f"one of {mis}")
+        return mis.index(mi)
+
     def to_frame(self) -> pd.DataFrame:
         """Tidy records: one row per MI, tick and leg."""
         frames = []
@@ -294,3 +320,15 @@ def mi_sweep(params: SweepParams | None = None, seed: int = 0, recording=None,
                              command_error_mm=np.linalg.norm(forward(tr.targets, geo) - tgt_feet, axis=-1) * 1000.0,
                              period_s=per * dt, settle_ticks=settle))
     return Sweep(params=p, runs=runs, wall_s=time.perf_counter() - t0)
+
+
+def sweep_table(sweeps: dict[str, Sweep]) -> pd.DataFrame:
+    """The sweeps' errors side by side, one row per (variant, MI): the free CPG period (s), each right leg's
+    RMS foot error and the mean RMS error of the commanded foot (mm) (``sweeps``: variant name -> sweep)."""
+    rows = []
+    for name, sw in sweeps.items():
+        for r in sw.runs:
+            rows.append({"variant": name, "MI": r.mi, "period [s]": r.period_s,
+                         **{f"{leg} RMSE [mm]": v for leg, v in zip(LEGS[:3], r.rmse_mm[:3])},
+                         "commanded RMSE [mm]": r.command_rmse_mm[:3].mean()})
+    return pd.DataFrame(rows).set_index(["variant", "MI"])

@@ -2,8 +2,10 @@
 
 Chapters 07 and 08 reproduce single thesis runs as figures; what their prose concludes from them is
 checked here over seeds, because one chaotic walk is not the same walk on another CPU. Each seed's row
-(:func:`seed_row`) is cached under the controller, the length, the seed and the code
-(:class:`medaextra.cache.ResultCache`), and the seeds run on worker processes.
+(:func:`seed_row`) is cached under the controller, the length, the seed and the code it runs (this module
+and all it imports, :func:`medaextra.cache.closure_fingerprint`; :class:`medaextra.cache.ResultCache`),
+and the seeds run on worker processes or a Dask cluster, as in :func:`medaextra.experiments.selforg.run_seeds`
+(:func:`medaextra.experiments.cluster.compute`).
 """
 
 from __future__ import annotations
@@ -16,14 +18,14 @@ import numpy as np
 import pandas as pd
 
 from medaextra.analysis.gait import cpg_cycles, phase_coherence
-from medaextra.cache import CacheError, CacheWarning, ResultCache, code_fingerprint, json_ready
+from medaextra.cache import ResultCache, StaleCodeError, closure_fingerprint, json_ready
 from medaextra.control.controller import ControllerParams
 from medaextra.control.cpg import period
+from medaextra.experiments.cluster import cached_seeds, compute
 from medaextra.experiments.walk import walk
 from medaextra.legs import LEGS
 from medaextra.sim.trace import Trace, touchdowns
 from medaextra.validation import check_instance, check_seeds
-from medaextra.workers import run_parallel
 
 CACHE_NAMESPACE = "replicates.seed_row"
 MAX_SEEDS: int = 200
@@ -81,15 +83,17 @@ def seed_row(trace: Trace, params: ControllerParams) -> dict:
 
 
 def _one(params: ControllerParams, seconds: float, seed: int) -> tuple[str | None, dict]:
+    """:func:`seed_row` of one walk, as JSON data, with the code fingerprint of the process that ran it."""
     try:
-        fingerprint = code_fingerprint()
-    except CacheError:
+        fingerprint = closure_fingerprint([__name__])  # the code seed_row runs, as this process has it
+    except StaleCodeError:
         fingerprint = None
-    return fingerprint, seed_row(walk(params, seconds=seconds, seed=seed), params)
+    return fingerprint, json_ready(seed_row(walk(params, seconds=seconds, seed=seed), params))
 
 
-def walk_seeds(params: ControllerParams, seeds, seconds: float, jobs: int = 1,
-               cache_dir: Path | str | None = None) -> pd.DataFrame:
+def walk_seeds(params: ControllerParams, seeds, seconds: float, jobs: int | None = None,
+               scheduler: str | None = None, cache_dir: Path | str | None = None,
+               timeout_s: float = 10.0) -> pd.DataFrame:
     """Walk ``params`` once per seed; one :func:`seed_row` per seed (index ``seed``, ascending).
 
     Parameters
@@ -99,28 +103,24 @@ def walk_seeds(params: ControllerParams, seeds, seconds: float, jobs: int = 1,
         Non-negative, 1 to :data:`MAX_SEEDS` of them; duplicates run once.
     seconds : float
         Each walk's length, s (see :func:`medaextra.experiments.walk.walk`).
-    jobs : int
-        Worker processes (:func:`medaextra.workers.run_parallel`).
+    jobs : int or None
+        Worker processes (:func:`medaextra.workers.run_parallel`, capped at the available cores); None:
+        ``MEDAEXTRA_JOBS``, else every core (:func:`medaextra.workers.default_jobs`). Not used with a
+        scheduler's address.
+    scheduler : None, ``"local"`` or a Dask scheduler address
+        Run on a Dask cluster (``"local"`` starts one with ``jobs`` workers). None: the scheduler that
+        ``MEDAEXTRA_DASK`` names, if any, else worker processes
+        (:func:`medaextra.experiments.cluster.compute`).
     cache_dir : path, optional
         Keep and reuse per-seed rows there.
+    timeout_s : float
+        How long to try to reach a Dask scheduler, s.
     """
-    import warnings
-
     check_instance("walk_seeds", "params", params, ControllerParams)
     seeds = check_seeds("walk_seeds", seeds, MAX_SEEDS)
-    cache = ResultCache(cache_dir) if cache_dir is not None else None
-    key = {"params": json_ready(asdict(params)), "seconds": float(seconds)}
-    found = {s: cache.get(CACHE_NAMESPACE, {**key, "seed": s}) for s in seeds} if cache else {}
-    todo = [s for s in seeds if found.get(s) is None]
-    if cache and todo:
-        cache.check_writable()  # before any walk: a cache that cannot take the rows fails now, not after
-    fresh = dict(zip(todo, run_parallel(partial(_one, params, float(seconds)), todo, jobs))) if todo else {}
-    for s, (fingerprint, row) in fresh.items():
-        if cache and fingerprint == cache.fingerprint:
-            cache.put(CACHE_NAMESPACE, {**key, "seed": s}, json_ready(row))
-        elif cache:
-            warnings.warn(f"seed {s} ran on other code than this process: its row is not cached", CacheWarning,
-                          stacklevel=2)
-    rows = {s: (found[s] if found.get(s) is not None else json_ready(fresh[s][1])) for s in seeds}
-    frame = pd.DataFrame.from_dict(rows, orient="index").rename_axis("seed")
+    cache = ResultCache(cache_dir, fingerprint=closure_fingerprint([__name__])) if cache_dir is not None else None
+    fn = partial(_one, params, float(seconds))
+    out = cached_seeds(seeds, lambda todo: compute(fn, todo, jobs, scheduler, timeout_s, owner="walk_seeds"),
+                       cache, CACHE_NAMESPACE, {"params": json_ready(asdict(params)), "seconds": float(seconds)})
+    frame = pd.DataFrame.from_dict(dict(zip(seeds, out)), orient="index").rename_axis("seed")
     return frame.apply(lambda col: col.astype(bool) if col.name == "fell" else pd.to_numeric(col, errors="coerce"))

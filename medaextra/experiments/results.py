@@ -214,7 +214,7 @@ class Agreement:
 class SelforgResult:
     """One cell of the study: its parameters and its seeds (sorted), with the agreement between seeds.
 
-    ``params`` is a :class:`medaextra.experiments.selforg.SelforgParams`.
+    ``params`` is a :class:`medaextra.experiments.selforg.Cell`.
     """
 
     params: object
@@ -264,7 +264,10 @@ class SelforgResult:
             row = {k: flat[k] for k in self.SEED_KEYS if k in flat}
             row["contact_class"] = flat.get("contact_gait_class")
             seeds.append(row)
-        return json_ready({"params": asdict(self.params), "seeds": seeds, **self.aggregate})
+        params = asdict(self.params)
+        if hasattr(self.params, "resolved_alpha"):  # the alpha it ran with: a number or "adaptive", never null
+            params["alpha"] = self.params.resolved_alpha
+        return json_ready({"params": params, "seeds": seeds, **self.aggregate})
 
     # ---- what the study's tables show ----
     def mean_heading_deg(self) -> float:

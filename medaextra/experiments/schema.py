@@ -39,7 +39,7 @@ SELFORG_JSON_SCHEMA: tuple[tuple[str, str, str], ...] = (
     _VERSION,
     ("preset", "text", "controller preset"),
     ("rule", "text", "feedback rule (local, neighbour, tegotae)"),
-    ("params", "object", "the cell's parameters (SelforgParams as data)"),
+    ("params", "object", "the cell's parameters (Cell as data)"),
     ("seeds", "list", "one object per seed (the table below)"),
     ("fraction_locked", "1", "commanded events: share of seeds with a locked phase pattern"),
     ("majority_class", "text", "commanded events: most common gait class among locked seeds (null: none)"),

@@ -5,16 +5,19 @@
 measured footfalls (:class:`medaextra.experiments.results.SeedResult`), and gathers the seeds of a
 cell (:class:`medaextra.experiments.results.SelforgResult`). Seeds are independent, so the
 results are the same whatever the number of workers: local worker processes
-(:mod:`medaextra.workers`), or a Dask cluster (``scheduler="local"`` starts one; an address such as
-``"tcp://host:8786"`` connects to a running one). Per-seed results are kept in a
+(:mod:`medaextra.workers`, as many as the cores unless ``jobs`` or ``MEDAEXTRA_JOBS`` says otherwise),
+or a Dask cluster (``scheduler="local"`` starts one; an address such as ``"tcp://host:8786"`` connects to
+a running one; ``MEDAEXTRA_DASK`` names one for every call that names none). Per-seed results are kept in a
 :class:`medaextra.cache.ResultCache` (``cache_dir``; the book uses :func:`medaextra.settings.default_cache_dir`), keyed
-by the parameters, the seed and a fingerprint of the code and data, so a changed package is never
-answered from an old result.
+by the parameters, the seed and the fingerprint of the code that computes a seed (this module and all it
+imports, :func:`medaextra.cache.closure_fingerprint`) and of the data, so changed code is never answered
+from an old result, while an edit of a figure or a chapter recomputes no seed.
 """
 
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field, fields, replace
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -30,16 +33,17 @@ from medaextra.analysis.footfalls import (
 from medaextra.analysis.gait import analyse, analyse_footfalls, recovery
 from medaextra.body.masses import MASS_MODELS
 from medaextra.body.robot import BODY_LENGTH_M
-from medaextra.cache import CacheError, CacheWarning, ResultCache, code_fingerprint, json_ready
-from medaextra.control.presets import PRESETS, SELFORG_ALPHA, preset, with_overrides
+from medaextra.cache import ResultCache, StaleCodeError, closure_fingerprint, json_ready
+from medaextra.control.controller import ADAPTIVE
+from medaextra.control.presets import PRESETS, preset, sim_changes, with_overrides
 from medaextra.control.cpg import MIN_OSCILLATING_MI
 from medaextra.control.networks import network_for
 from medaextra.control.premotor import PremotorNetwork
-from medaextra.experiments.cluster import connect_scheduler
+from medaextra.experiments.cluster import cached_seeds, compute
 from medaextra.experiments.results import SeedResult, SelforgResult
-from medaextra.experiments.walk import SIM_PRESETS, Perturbation, summary, walk
-from medaextra.sim.physics import Actuation, SimParams
-from medaextra.sim.terrain import Plane, Rough, Slope
+from medaextra.experiments.walk import Perturbation, summary, walk
+from medaextra.sim.physics import SimParams
+from medaextra.sim.terrain import TERRAINS  # noqa: F401 (re-exported: the grounds a cell can walk on)
 from medaextra.validation import (
     MAX_SECONDS,
     check_bool,
@@ -50,26 +54,28 @@ from medaextra.validation import (
     check_seeds,
     invalid,
     is_real,
+    replaced,
 )
-from medaextra.workers import capped_jobs, run_parallel
 
 
-TERRAINS: dict[str, type] = {"plane": Plane, "slope": Slope, "rough": Rough}
-"""The grounds a cell can walk on, by name (each with its defaults)."""
 
 
 @dataclass(frozen=True, kw_only=True)
-class SelforgParams:
-    """One cell of the self-organization study.
+class Cell:
+    """One experiment, the only way the book names one: a preset, what is changed on either half (the
+    controller and the simulator), how long each seed walks and how its footfalls are read. Run it on
+    seeds with :func:`run_seeds`; its parameters (with the preset's own alpha filled in) are the cache key.
 
     Attributes
     ----------
     preset : str
-        Controller preset (:func:`medaextra.control.presets.preset`): ``selforg`` (default), ``emergent``
-        (chapter 10, on compliant feet: :data:`medaextra.experiments.walk.SIM_PRESETS`) or ``corrected``.
-    alpha : float or None
-        Feedback strength; None = adaptive (the preset's ``adaptation``); 0 = the uncoupled control (for
-        ``emergent`` every load-driven coupling off, :func:`medaextra.control.presets.uncoupled`).
+        A preset of :data:`medaextra.control.presets.REGISTRY` (its controller and the simulator it is
+        meant for): ``selforg`` (default), ``emergent`` (chapter 10, on compliant feet), ``corrected``
+        or ``thesis``.
+    alpha : float, ADAPTIVE or None
+        Feedback strength. None (default): the preset's own; a number: fixed (0: the uncoupled control,
+        for ``emergent`` every load-driven coupling off, :func:`medaextra.control.presets.uncoupled`);
+        :data:`medaextra.control.controller.ADAPTIVE`: adapted by the preset's ``adaptation`` rule.
     mi : float or None
         CPG MI (None: the preset's).
     seconds : float
@@ -84,9 +90,9 @@ class SelforgParams:
     masses : str
         Mass model (:data:`medaextra.body.masses.MASS_MODELS`).
     sim_overrides : tuple of (field, value)
-        :class:`medaextra.sim.physics.SimParams` changes on top of the preset's (:data:`medaextra.experiments.walk.SIM_PRESETS`),
-        for instance ``(("foot_friction", 1.0),)`` or compliant feet ``(("foot_stiffness_n_m", 2e4),
-        ("foot_damping_n_s_m", 600.0))``; JSON scalars.
+        :class:`medaextra.sim.physics.SimParams` changes on top of the preset's, dotted for a group's field
+        (``("actuation.spring_nm_per_rad", 100.0)``), for instance ``(("foot_friction", 1.0),)`` or
+        compliant feet (:data:`medaextra.control.presets.SOFT_FEET`); JSON scalars.
     overrides : tuple of (field, value)
         Further :class:`medaextra.control.controller.ControllerParams` changes (ablations), dotted for a
         group's field (``("gate.mode", "none")``, :func:`~medaextra.control.presets.with_overrides`);
@@ -99,7 +105,7 @@ class SelforgParams:
         How the measured foot forces become footfalls (:func:`medaextra.analysis.footfalls.footfalls`).
     """
     preset: str = "selforg"
-    alpha: float | None = SELFORG_ALPHA
+    alpha: float | str | None = None
     mi: float | None = None
     seconds: float = 40.0
     compliant: bool = True
@@ -112,9 +118,9 @@ class SelforgParams:
     footfalls: FootfallParams = field(default_factory=FootfallParams)
 
     def __post_init__(self) -> None:
-        owner = "SelforgParams"
+        owner = "Cell"
         check_choice(owner, "preset", self.preset, PRESETS)
-        if self.alpha is not None:
+        if self.alpha is not None and self.alpha != ADAPTIVE:
             check_in_range(owner, "alpha", self.alpha, 0.0, 10.0)
         if self.mi is not None:
             check_in_range(owner, "mi", self.mi, MIN_OSCILLATING_MI, 1.0, low_open=True)
@@ -148,38 +154,48 @@ class SelforgParams:
     @staticmethod
     def _perturbation(item):
         if not isinstance(item, (tuple, list)) or len(item) != 3 or not is_real(item[2]):
-            raise invalid("SelforgParams", "perturbation", item, "(kind, leg, at_s) triples")
+            raise invalid("Cell", "perturbation", item, "(kind, leg, at_s) triples")
         return Perturbation(kind=item[0], leg=item[1], at_s=float(item[2]))
 
     def perturbations(self) -> tuple:
         return tuple(self._perturbation(item) for item in self.perturbation)
 
     def controller_params(self):
+        """The controller half: the preset with this cell's alpha, MI and overrides."""
         p = preset(self.preset, alpha=self.alpha)
-        if self.alpha is None:
-            p = replace(p, alpha=None)
         if self.mi is not None:
             p = replace(p, mi=self.mi)
         try:
             return with_overrides(p, self.overrides)
         except ValueError as exc:
-            raise ValueError(f"SelforgParams.overrides = {self.overrides!r} is invalid: {exc}") from None
+            raise ValueError(f"Cell.overrides = {self.overrides!r} is invalid: {exc}") from None
 
     def sim_params(self) -> SimParams:
-        base = SimParams(actuation=Actuation(mode="spring" if self.compliant else "position",
-                                             damper_reference=self.damper_reference),
-                         terrain=TERRAINS[self.terrain](), masses=self.masses)
-        known = {f.name for f in fields(SimParams)} - {"actuation", "terrain", "masses", "mode", "on_failure"}
+        """The simulator half: the preset's, with this cell's joints, ground, masses and overrides."""
+        known = {f.name for f in fields(SimParams)} - {"terrain", "masses", "mode", "on_failure"}
         for name, value in self.sim_overrides:
-            if name not in known:
-                raise invalid("SelforgParams", "sim_overrides", name, f"a SimParams field ({', '.join(sorted(known))})")
+            if name.partition(".")[0] not in known or name == "actuation":
+                raise invalid("Cell", "sim_overrides", name, f"a SimParams field, dotted for actuation's "
+                              f"({', '.join(sorted(known - {'actuation'}))}, actuation.FIELD)")
+        own = (("actuation.mode", "spring" if self.compliant else "position"),
+               ("actuation.damper_reference", self.damper_reference), ("terrain", TERRAINS[self.terrain]()),
+               ("masses", self.masses))
         try:
-            return replace(base, **{**dict(SIM_PRESETS[self.preset]), **dict(self.sim_overrides)})
+            return replaced(SimParams(), sim_changes(self.preset) + own + tuple(self.sim_overrides), "Cell.sim_overrides")
         except ValueError as exc:
-            raise ValueError(f"SelforgParams.sim_overrides = {self.sim_overrides!r} is invalid: {exc}") from None
+            raise ValueError(f"Cell.sim_overrides = {self.sim_overrides!r} is invalid: {exc}") from None
+
+    @property
+    def resolved_alpha(self) -> float | str:
+        """The alpha this cell runs with: a number or ADAPTIVE (None resolved to the preset's own)."""
+        return preset(self.preset).alpha if self.alpha is None else self.alpha
 
 
-def run_seed(params: SelforgParams, seed: int) -> SeedResult:
+SelforgParams = Cell
+"""The name :class:`Cell` had before version 2 of the book's interfaces (kept for one version)."""
+
+
+def run_seed(params: Cell, seed: int) -> SeedResult:
     """Walk once from the seed's random initial phases; return what the run showed.
 
     Two gait analyses of the same run (:func:`medaextra.analysis.gait.analyse`): on the *commanded*
@@ -291,7 +307,7 @@ MAX_SEEDS: int = 1000
 """Most seeds one call accepts."""
 
 
-def run_seeds(params: SelforgParams, seeds, jobs: int = 1, scheduler: str | None = None,
+def run_seeds(params: Cell, seeds, jobs: int | None = None, scheduler: str | None = None,
               cache_dir: Path | str | None = None, timeout_s: float = 10.0) -> SelforgResult:
     """Run every seed (in parallel); return the cell.
 
@@ -299,74 +315,45 @@ def run_seeds(params: SelforgParams, seeds, jobs: int = 1, scheduler: str | None
     ----------
     seeds : iterable of int
         Non-negative, at most :data:`MAX_SEEDS` of them; duplicates are run once.
-    jobs : int
-        Worker processes (:func:`medaextra.workers.run_parallel`, capped at the available cores);
-        ignored with a Dask ``scheduler``.
+    jobs : int or None
+        Worker processes (:func:`medaextra.workers.run_parallel`, capped at the available cores); None:
+        ``MEDAEXTRA_JOBS``, else every core (:func:`medaextra.workers.default_jobs`). Not used with a
+        scheduler's address.
     scheduler : None, ``"local"`` or a Dask scheduler address
-        Run on a Dask cluster (``"local"`` starts one with ``jobs`` workers).
+        Run on a Dask cluster (``"local"`` starts one with ``jobs`` workers). None: the scheduler that
+        ``MEDAEXTRA_DASK`` names, if any, else worker processes
+        (:func:`medaextra.experiments.cluster.compute`).
     cache_dir : path, optional
         Keep and reuse per-seed results there (:class:`medaextra.cache.ResultCache`).
     timeout_s : float
         How long to try to reach a Dask scheduler, s.
     """
-    import warnings
-
-    check_instance("run_seeds", "params", params, SelforgParams)
+    check_instance("run_seeds", "params", params, Cell)
     seeds = check_seeds("run_seeds", seeds, MAX_SEEDS)
-    cache = ResultCache(cache_dir) if cache_dir is not None else None
-    cell = canonical_params(params)
+    cache = ResultCache(cache_dir, fingerprint=closure_fingerprint([__name__])) if cache_dir is not None else None
 
     def schema(seed):  # an entry is a result of this seed that fits SeedResult's schema, or absent
         return lambda record: SeedResult.from_json(record, seed=seed, complete=True)
 
-    found = ({s: cache.get(CACHE_NAMESPACE, {"params": cell, "seed": s}, validate=schema(s)) for s in seeds}
-             if cache else {})
-    todo = [s for s in seeds if found.get(s) is None]
-    if cache and todo:
-        cache.check_writable()  # before the work: a cache that cannot keep the results is an error now
-    fresh = dict(zip(todo, _compute(params, todo, jobs, scheduler, timeout_s, cache is not None))) if todo else {}
-    for s, (fingerprint, result) in fresh.items():
-        if cache and fingerprint == cache.fingerprint:
-            cache.put(CACHE_NAMESPACE, {"params": cell, "seed": s}, result)
-        elif cache:
-            warnings.warn(f"seed {s} ran on other code than this process (the package changed during the run): "
-                          "its result is not cached", CacheWarning, stacklevel=2)
-    out = [found[s] if found.get(s) is not None else fresh[s][1] for s in seeds]
+    fn = partial(_fingerprinted, params, fingerprinted=cache is not None)
+    out = cached_seeds(seeds, lambda todo: compute(fn, todo, jobs, scheduler, timeout_s, owner="run_seeds"),
+                       cache, CACHE_NAMESPACE, {"params": canonical_params(params)}, validate=schema)
     return SelforgResult(params=params, seeds=[SeedResult.from_json(d, seed=s) for s, d in zip(seeds, out)])
 
 
-def canonical_params(params: SelforgParams) -> dict:
-    """The cell's parameters as JSON data (the cache key's inputs)."""
-    return json_ready(asdict(params))
+def canonical_params(params: Cell) -> dict:
+    """The cell's parameters as JSON data (the cache key's inputs), alpha resolved: a cell that leaves
+    alpha to its preset and one that names the preset's own value are one experiment, one key."""
+    return json_ready({**asdict(params), "alpha": params.resolved_alpha})
 
 
-def _fingerprinted(params: SelforgParams, seed: int, fingerprinted: bool = True) -> tuple[str | None, dict]:
+def _fingerprinted(params: Cell, seed: int, fingerprinted: bool = True) -> tuple[str | None, dict]:
     """:func:`run_seed` in whatever process runs it, with that process's code fingerprint (None when
     its sources changed after it started, or when no cache asks for it)."""
     fingerprint = None
     if fingerprinted:
         try:
-            fingerprint = code_fingerprint()
-        except CacheError:
+            fingerprint = closure_fingerprint([__name__])  # the code run_seed runs, as this process has it
+        except StaleCodeError:
             pass
     return fingerprint, run_seed(params, seed).to_json()
-
-
-def _compute(params: SelforgParams, seeds: list[int], jobs: int, scheduler: str | None, timeout_s: float,
-             fingerprinted: bool = True) -> list:
-    from functools import partial
-
-    fn = partial(_fingerprinted, params, fingerprinted=fingerprinted)
-    if scheduler is None:
-        return run_parallel(fn, seeds, jobs)
-    try:
-        from distributed import Client, LocalCluster
-    except ImportError:
-        raise invalid("run_seeds", "scheduler", scheduler, "None: Dask is not installed (pip install "
-                      "'medaextra[cluster]')") from None
-    if scheduler == "local":
-        with LocalCluster(n_workers=max(1, capped_jobs(jobs)[0]), threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cluster, Client(cluster) as client:
-            return client.gather(client.map(fn, seeds, pure=False))
-    with connect_scheduler(scheduler, timeout_s, owner="run_seeds") as client:
-        return client.gather(client.map(fn, seeds, pure=False))

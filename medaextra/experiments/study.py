@@ -16,13 +16,55 @@ import pandas as pd
 from medaextra.analysis.footfalls import footfalls, unloading_runs
 from medaextra.control.networks import network_for
 from medaextra.experiments.results import SelforgResult
-from medaextra.experiments.selforg import SelforgParams, commanded_stance
+from medaextra.experiments.selforg import Cell, commanded_stance, run_seeds
 from medaextra.experiments.walk import walk
 from medaextra.legs import LEGS
 from medaextra.sim.trace import Trace
 
 EMERGENCE_SHARE: float = 0.8  # chapter 9: one gait class in at least 80 % of the seeds
 FAST_BL_S: float = 0.3  # chapter 9: a walk worth the name, body lengths per second
+
+
+@dataclass(frozen=True)
+class Runner:
+    """A chapter's way of running cells: every cell on the same ``seeds`` for ``seconds`` s, cached in
+    ``cache_dir``; calling it runs a cell (default ``base``) with :class:`Cell` ``changes``
+    (:func:`~medaextra.experiments.selforg.run_seeds`, on every core the process may use)."""
+
+    seeds: tuple
+    seconds: float
+    cache_dir: object = None
+    base: Cell = Cell()
+
+    def __call__(self, cell: Cell | None = None, **changes) -> SelforgResult:
+        spec = replace(cell if cell is not None else self.base, **{"seconds": self.seconds, **changes})
+        return run_seeds(spec, self.seeds, cache_dir=self.cache_dir)
+
+
+def locked_share(result: SelforgResult) -> float:
+    """Share of seeds whose measured footfalls lock."""
+    return result.agreement("measured").fraction_locked
+
+
+def shared_share(result: SelforgResult) -> float:
+    """Share of seeds in the largest shared pattern of measured footfalls."""
+    return result.agreement("measured").cluster_fraction
+
+
+def locked_on_shared(result: SelforgResult) -> float:
+    """Share of seeds locked on the largest shared pattern of measured footfalls."""
+    return result.locked_in_cluster("measured")
+
+
+def commanded_locked_on_shared(result: SelforgResult) -> float:
+    """The same on the commanded lift-offs."""
+    return result.locked_in_cluster("commanded")
+
+
+def best_by(cells: dict, *measures: Callable[[SelforgResult], float]):
+    """The key of the cell with the highest ``measures`` (the first, ties broken by the next; the first
+    such key in the dict's order)."""
+    return max(cells, key=lambda k: tuple(m(cells[k]) for m in measures))
 
 
 def table(cells: dict[str, SelforgResult], columns: list[str] | None = None, extra: tuple[str, ...] = (),
@@ -176,7 +218,7 @@ class Unloading:
         return replace(self.trace, signals={**self.trace.signals, "contact": self.footfalls.astype(float)})
 
 
-def unloading(params: SelforgParams, seed: int) -> Unloading:
+def unloading(params: Cell, seed: int) -> Unloading:
     """Walk one seed of ``params`` and measure its unloadings after the feedback onset."""
     cp = params.controller_params()
     network = network_for(cp)

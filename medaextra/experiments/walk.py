@@ -15,31 +15,21 @@ from medaextra.body.robot import RobotGeometry
 from medaextra.body.trajectories import JointTrajectory
 from medaextra.control.controller import Controller, ControllerParams, build_model
 from medaextra.control.premotor import PremotorNetwork
+from medaextra.control.presets import PRESETS, SOFT_FEET, sim_changes  # noqa: F401 (SOFT_FEET: re-exported)
 from medaextra.legs import LEGS
-from medaextra.sim.physics import SOFT_FOOT_DAMPING_N_S_M, SOFT_FOOT_STIFFNESS_N_M, Actuation, SimParams
+from medaextra.sim.physics import SimParams
 from medaextra.sim.render import Snapshots
 from medaextra.sim.rollout import Command, Hold, OpenLoopGait, Progress, run
 from medaextra.sim.trace import Trace
 from medaextra.sim.world import Simulator
-from medaextra.validation import MAX_SECONDS, check_choice, check_finite, check_in_range, check_int
-
-SOFT_FEET: tuple = (("foot_stiffness_n_m", SOFT_FOOT_STIFFNESS_N_M), ("foot_damping_n_s_m", SOFT_FOOT_DAMPING_N_S_M))
-"""SimParams changes for compliant foot contacts (chapter 9: a stance foot that stays loaded)."""
-
-SIM_PRESETS: dict[str, tuple] = {"thesis": (), "corrected": (), "selforg": (), "emergent": SOFT_FEET}
-"""Per controller preset (:func:`medaextra.control.presets.preset`), the :class:`SimParams` ``(field, value)``
-changes it is meant to run with, besides the compliant joints of ``selforg`` and ``emergent``."""
-
-COMPLIANT_PRESETS: tuple[str, ...] = ("selforg", "emergent")
-"""Presets meant for compliant joints (``Actuation(mode="spring")``)."""
-
+from medaextra.validation import MAX_SECONDS, check_choice, check_finite, check_in_range, check_int, replaced
 
 def sim_for(preset: str, **changes) -> SimParams:
-    """The simulator a preset is meant for (:data:`SIM_PRESETS`, :data:`COMPLIANT_PRESETS`), with ``changes``
-    (SimParams fields) on top."""
-    check_choice("sim_for", "preset", preset, tuple(SIM_PRESETS))
-    base = {"actuation": Actuation(mode="spring")} if preset in COMPLIANT_PRESETS else {}
-    return SimParams(**{**base, **dict(SIM_PRESETS[preset]), **changes})
+    """The simulator the preset ``preset`` is meant for (its dotted SimParams changes in
+    :data:`medaextra.control.presets.REGISTRY`, compliant joints for ``selforg`` and ``emergent``, compliant
+    feet for ``emergent``), with ``changes`` (SimParams fields) on top."""
+    check_choice("sim_for", "preset", preset, PRESETS)
+    return replaced(SimParams(), sim_changes(preset) + tuple(changes.items()), "sim_for")
 
 
 PERTURBATIONS: tuple[str, ...] = ("knock", "disable")
@@ -115,8 +105,10 @@ class ControllerPolicy:
 
     def act(self, k: int, t: float, obs) -> Command:
         out = self.controller.step(obs.foot_force, t, self.rng.normal(0.0, self.params.force.noise_n, 6))
-        target = np.clip(out.targets, self.lo, self.hi) if t > self.params.targets_start_s else self.pose
-        target = np.where(self.disabled[:, None], self.folded, target)
+        target = (np.minimum(np.maximum(out.targets, self.lo), self.hi)  # np.clip's values, without its overhead
+                  if t > self.params.targets_start_s else self.pose.copy())
+        if self.disabled.any():
+            target = np.where(self.disabled[:, None], self.folded, target)
         st = self.controller.state
         self._signals = {"cpg": st.o, "network_targets": out.targets, "force_bar": out.force_bar,
                          "contact": out.contact, "predicted": out.predicted, "error": out.error,

@@ -17,7 +17,7 @@ from medaextra.body.robot import (
     compare_scene_to_insect,
 )
 from medaextra.legs import LEGS, SEGMENTS
-from medaextra.plots.style import LEG_COLOURS, _stance_spans
+from medaextra.plots.style import FULL_WIDTH_IN, LEG_COLOURS, _stance_spans, column_width
 
 
 def plot_segment_lengths(geometry: RobotGeometry | None = None) -> Figure:
@@ -25,7 +25,7 @@ def plot_segment_lengths(geometry: RobotGeometry | None = None) -> Figure:
     geometry = geometry or RobotGeometry()
     cmp = compare_scene_to_insect(geometry)
     links = ("coxa", "femur", "tibia")
-    fig, axes = plt.subplots(1, 3, figsize=(9, 3.2), sharey=True, constrained_layout=True)
+    fig, axes = plt.subplots(1, 3, figsize=(FULL_WIDTH_IN, 3.2), sharey=True, constrained_layout=True)
     x = np.arange(len(links))
     for ax, seg in zip(axes, SEGMENTS):
         sub = cmp.loc[seg].loc[list(links)]
@@ -97,7 +97,7 @@ def plot_joint_trajectories(trajectories: list, legs: tuple[str, ...] = ("RF", "
     shaded, every preset's stance is drawn as a bar under the angle panels.
     """
     styles = ["-", "--", ":"]
-    fig, axes = plt.subplots(4, len(legs), figsize=(3.2 * len(legs), 7.2), sharex=True, constrained_layout=True,
+    fig, axes = plt.subplots(4, len(legs), figsize=(column_width(len(legs), 3.2), 7.2), sharex=True, constrained_layout=True,
                              gridspec_kw={"height_ratios": [3, 3, 3, 1]})
     for c, leg in enumerate(legs):
         i = LEGS.index(leg)
@@ -134,7 +134,8 @@ def plot_robot_pictures(images: list[np.ndarray], titles: list[str]) -> Figure:
     """Rendered pictures side by side (Fig 3.1 counterpart, Fig 5.9 snapshots)."""
     n = len(images)
     h, w = images[0].shape[:2]
-    fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.6 * h / w + 0.4), constrained_layout=True, squeeze=False)
+    each = column_width(n, 3.6) / n
+    fig, axes = plt.subplots(1, n, figsize=(each * n, each * h / w + 0.4), constrained_layout=True, squeeze=False)
     for ax, img, title in zip(axes[0], images, titles):
         ax.imshow(img)
         ax.set_title(title, fontsize=9)
@@ -144,7 +145,7 @@ def plot_robot_pictures(images: list[np.ndarray], titles: list[str]) -> Figure:
 
 def plot_replay(replays: list, legs: tuple[str, ...] = ("RF", "RM", "RH")) -> Figure:
     """Commanded and achieved foot loops (side view, body frame) of open-loop replays on the held robot."""
-    fig, axes = plt.subplots(1, len(legs), figsize=(3.4 * len(legs), 3.2), constrained_layout=True, squeeze=False)
+    fig, axes = plt.subplots(1, len(legs), figsize=(column_width(len(legs), 3.4), 3.2), constrained_layout=True, squeeze=False)
     for c, leg in enumerate(legs):
         i = LEGS.index(leg)
         ax = axes[0, c]
@@ -165,7 +166,7 @@ def plot_replay(replays: list, legs: tuple[str, ...] = ("RF", "RM", "RH")) -> Fi
 
 def plot_torque_margin(standings: list) -> Figure:
     """Static joint torque per leg and joint while standing, per mass model, against the 30 N m limit."""
-    fig, axes = plt.subplots(1, len(standings), figsize=(4.2 * len(standings), 3.0), constrained_layout=True,
+    fig, axes = plt.subplots(1, len(standings), figsize=(column_width(len(standings), 4.2), 3.0), constrained_layout=True,
                              squeeze=False)
     x = np.arange(6)
     for ax, st in zip(axes[0], standings):

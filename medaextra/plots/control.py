@@ -11,7 +11,7 @@ from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
 from medaextra.control.rbf import OUTPUTS
 from medaextra.legs import LEGS
-from medaextra.plots.style import LEG_COLOURS
+from medaextra.plots.style import FULL_WIDTH_IN, LEG_COLOURS, column_width
 
 OUTPUT_UNITS = {"TC": "deg", "CTr": "deg", "FTi": "deg", "contact": "label"}
 
@@ -96,7 +96,7 @@ def plot_kernels_plane(centers: dict[str, np.ndarray], denominator: float, cycle
     Colour: the sum of all kernels; one kernel (index ``highlight``) is drawn as contour lines;
     dots: the centres; line: the limit cycle.
     """
-    fig, axes = plt.subplots(1, len(centers), figsize=(4.3 * len(centers), 4.2), constrained_layout=True,
+    fig, axes = plt.subplots(1, len(centers), figsize=(column_width(len(centers), 4.3), 4.2), constrained_layout=True,
                              squeeze=False)
     g = np.linspace(-1.25, 1.25, 201)
     X, Y = np.meshgrid(g, g)
@@ -147,7 +147,7 @@ def plot_error_evolution(errors: np.ndarray, epochs: np.ndarray, legs: tuple[str
 
     ``errors``: shape (max_epochs, 6, 4), zero after each network stopped; ``epochs``: (6, 4).
     """
-    fig, axes = plt.subplots(1, len(legs), figsize=(3.3 * len(legs), 3.0), sharey=True, constrained_layout=True)
+    fig, axes = plt.subplots(1, len(legs), figsize=(column_width(len(legs), 3.3), 3.0), sharey=True, constrained_layout=True)
     for ax, leg in zip(np.atleast_1d(axes), legs):
         i = LEGS.index(leg)
         for j, out in enumerate(OUTPUTS):
@@ -169,7 +169,7 @@ def plot_fit(targets: np.ndarray, predictions: dict[str, np.ndarray], legs: tupl
 
     ``targets``: (N, 6, 4); ``predictions``: {label: (N, 6, 4)}.
     """
-    fig, axes = plt.subplots(len(OUTPUTS), len(legs), figsize=(3.2 * len(legs), 7.5), sharex=True,
+    fig, axes = plt.subplots(len(OUTPUTS), len(legs), figsize=(column_width(len(legs), 3.2), 7.5), sharex=True,
                              constrained_layout=True)
     k = np.arange(targets.shape[0])
     marks = ["o", "x", "+"]
@@ -192,7 +192,7 @@ def plot_fit(targets: np.ndarray, predictions: dict[str, np.ndarray], legs: tupl
 
 
 def _diagram(boxes: dict[str, tuple[float, float, str, str]], arrows: list[tuple[str, str, str]],
-             size=(9.0, 4.2), title: str = "") -> Figure:
+             size=(FULL_WIDTH_IN, 4.2), title: str = "") -> Figure:
     """Boxes {key: (x, y, label, colour)} in a 0..10 x 0..5 canvas; arrows (from, to, label)."""
     fig, ax = plt.subplots(figsize=size, constrained_layout=True)
     ax.set_xlim(0, 10)
@@ -256,7 +256,7 @@ def plot_leg_module() -> Figure:
     arrows = [("raw", "avg", ""), ("avg", "norm", ""), ("norm", "fb", ""), ("fb", "cpg", ""), ("cpg", "rbf", ""),
               ("rbf", "p1", "FP"), ("p1", "p2", "lp"), ("p2", "err", "G"), ("avg", "c", ""), ("c", "err", "c"),
               ("err", "dr", "e (t > 3 s)")]
-    return _diagram(boxes, arrows, size=(9.0, 4.4))
+    return _diagram(boxes, arrows, size=(FULL_WIDTH_IN, 4.4))
 
 
 def plot_dual_rate(t: np.ndarray, k_fast: np.ndarray, k_slow: np.ndarray, fixed_point: float) -> Figure:

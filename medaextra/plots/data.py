@@ -7,14 +7,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
-from medaextra.plots.style import LEG_COLOURS, _axes3d_equal, _source_note
+from medaextra.plots.style import FULL_WIDTH_IN, LEG_COLOURS, _axes3d_equal, _source_note
 
 TRACE_COLUMNS: tuple[str, ...] = ("RH", "RM", "RF")  # hind, mid, fore: the order the swings happen in
 
 
 def plot_raw_traces(traces) -> Figure:
     """Fig 4.1: the six raw trackers in image coordinates (px; image rows grow downward)."""
-    fig, axes = plt.subplots(2, 3, figsize=(10, 5.2), constrained_layout=True)
+    fig, axes = plt.subplots(2, 3, figsize=(FULL_WIDTH_IN, 5.2), constrained_layout=True)
     for row, view in enumerate(("lateral", "dorsal")):
         for col, leg in enumerate(TRACE_COLUMNS):
             ax = axes[row, col]
@@ -32,7 +32,7 @@ def plot_raw_traces(traces) -> Figure:
 
 def plot_cleaning(traces, cleaned) -> Figure:
     """The cleaning steps per tracker: x and image row over frames, idle segments and jumps marked."""
-    fig, axes = plt.subplots(3, 2, figsize=(10, 6.5), sharex=True, constrained_layout=True)
+    fig, axes = plt.subplots(3, 2, figsize=(FULL_WIDTH_IN, 6.5), sharex=True, constrained_layout=True)
     for r, leg in enumerate(TRACE_COLUMNS):
         for c, view in enumerate(("lateral", "dorsal")):
             ax = axes[r, c]
@@ -59,7 +59,7 @@ def plot_cleaning(traces, cleaned) -> Figure:
 
 def plot_swing_timing(recording) -> Figure:
     """Swing intervals per leg on one time axis (the metachronal sequence) and the foot heights."""
-    fig, (ax0, ax1) = plt.subplots(2, 1, figsize=(9, 4.6), sharex=True, constrained_layout=True,
+    fig, (ax0, ax1) = plt.subplots(2, 1, figsize=(FULL_WIDTH_IN, 4.6), sharex=True, constrained_layout=True,
                                    gridspec_kw={"height_ratios": [1, 2]})
     for i, leg in enumerate(TRACE_COLUMNS):
         st, tr = recording.steps[leg], recording.tracks[leg]
@@ -83,7 +83,7 @@ def plot_foot_loops_3d(loops: dict, legs: tuple[str, ...] = TRACE_COLUMNS, unit:
     ``stance_share`` overrides the per-leg stance fraction printed in the titles (default: the
     loop's own duty factor, the share of its samples in stance).
     """
-    fig = plt.figure(figsize=(10, 3.6), constrained_layout=True)
+    fig = plt.figure(figsize=(FULL_WIDTH_IN - 0.4, 3.4), constrained_layout=True)  # 3-D labels overhang
     for i, leg in enumerate(legs):
         ax = fig.add_subplot(1, len(legs), i + 1, projection="3d")
         loop = loops[leg]
@@ -107,7 +107,7 @@ def plot_foot_loops_3d(loops: dict, legs: tuple[str, ...] = TRACE_COLUMNS, unit:
 
 def plot_loop_timing(loops: dict, legs: tuple[str, ...] = TRACE_COLUMNS) -> Figure:
     """Foot x and z over one cycle (phase 0 = touch-down), stance shaded."""
-    fig, axes = plt.subplots(2, len(legs), figsize=(10, 4.2), sharex=True, constrained_layout=True)
+    fig, axes = plt.subplots(2, len(legs), figsize=(FULL_WIDTH_IN, 4.2), sharex=True, constrained_layout=True)
     for i, leg in enumerate(legs):
         loop = loops[leg]
         phase = loop.t / loop.period_s

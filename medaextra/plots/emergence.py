@@ -9,14 +9,20 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from medaextra.legs import LEGS
-from medaextra.plots.style import LEG_COLOURS
+from medaextra.plots.style import LEG_COLOURS, column_width
 
 
 def plot_heatmaps(tables: dict[str, pd.DataFrame], best: tuple | None = None) -> Figure:
     """One heat map per table (rows alpha, columns g / alpha, values in [0, 1] unless the title says
-    otherwise), each cell labelled with its value; ``best`` (alpha, ratio) is outlined."""
-    fig, axes = plt.subplots(1, len(tables), figsize=(3.4 * len(tables), 3.0), constrained_layout=True, squeeze=False)
-    for ax, (title, t) in zip(axes[0], tables.items()):
+    otherwise), each cell labelled with its value; ``best`` (alpha, ratio) is outlined. Two maps per row,
+    so the figure fits the book's column."""
+    cols = min(2, len(tables))
+    rows = -(-len(tables) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(column_width(cols, 4.2), 3.0 * rows), constrained_layout=True,
+                             squeeze=False)
+    for ax in axes.ravel()[len(tables):]:
+        ax.set_visible(False)
+    for ax, (title, t) in zip(axes.ravel(), tables.items()):
         values = t.to_numpy(float)
         top = 1.0 if np.nanmax(values) <= 1.0 else float(np.nanmax(values))
         im = ax.imshow(values, cmap="viridis", vmin=0.0, vmax=top, origin="lower", aspect="auto")

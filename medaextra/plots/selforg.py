@@ -8,6 +8,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from medaextra.legs import LEGS
+from medaextra.plots.style import column_width
 
 
 def plot_relative_phases(results: dict, legs: tuple[str, ...] = ("LF", "RH"), events: str = "commanded") -> Figure:
@@ -15,7 +16,7 @@ def plot_relative_phases(results: dict, legs: tuple[str, ...] = ("LF", "RH"), ev
     per condition (``results``: {name: SelforgResult}), one row per leg; ``events``: ``"commanded"``
     or ``"measured"`` (the footfalls)."""
     _check(events)
-    fig, axes = plt.subplots(len(legs), len(results), figsize=(3.3 * len(results), 2.3 * len(legs) + 0.3),
+    fig, axes = plt.subplots(len(legs), len(results), figsize=(column_width(len(results), 3.3), 2.3 * len(legs) + 0.3),
                              sharex=True, sharey=True, constrained_layout=True, squeeze=False)
     for c, (name, res) in enumerate(results.items()):
         for r, leg in enumerate(legs):

@@ -12,6 +12,17 @@ LEG_COLOURS: dict[str, str] = {
 }
 """One colour per leg, used by every figure (left legs are lighter shades of their partners)."""
 
+FULL_WIDTH_IN: float = 8.5
+"""Width of a figure that fills the book's content column, in (at the figures' 100 dpi). Shown in the
+676-px column of a 1280-px window it keeps 0.77 of its drawn size, so that its 10-pt labels stay legible;
+a figure drawn wider is shrunk further (tests/test_book_browser.py checks every page)."""
+
+
+def column_width(n: int, per_panel: float) -> float:
+    """Width of a figure of ``n`` panels side by side, each ``per_panel`` in wide, but never wider than the
+    content column (:data:`FULL_WIDTH_IN`), in."""
+    return min(n * per_panel, FULL_WIDTH_IN)
+
 
 def _source_note(fig: Figure, source: str) -> None:
     fig.text(0.995, 0.005, f"data: {source}", ha="right", va="bottom", fontsize=7, color="0.35")

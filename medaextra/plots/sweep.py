@@ -8,7 +8,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from medaextra.legs import LEGS
-from medaextra.plots.style import LEG_COLOURS
+from medaextra.plots.style import LEG_COLOURS, column_width
 
 
 def _mi_colour(k: int, n: int):
@@ -23,7 +23,7 @@ def _window(run, seconds: float) -> slice:
 
 def plot_sweep_3d(sweep, legs: tuple[str, ...] = ("RF", "RM", "RH"), seconds: float = 1.0) -> Figure:
     """Thesis Fig 5.3: foot paths in the body frame (mm) for every MI, with the target loop."""
-    fig = plt.figure(figsize=(4.0 * len(legs), 4.0), constrained_layout=True)
+    fig = plt.figure(figsize=(column_width(len(legs), 4.0) - 0.4, 3.6), constrained_layout=True)  # 3-D labels overhang
     n = len(sweep.runs)
     for c, leg in enumerate(legs):
         i = LEGS.index(leg)
@@ -45,7 +45,7 @@ def plot_sweep_3d(sweep, legs: tuple[str, ...] = ("RF", "RM", "RH"), seconds: fl
 
 def plot_sweep_2d(sweep, legs: tuple[str, ...] = ("RF", "RM", "RH"), seconds: float = 1.0) -> Figure:
     """Thesis Fig 5.4: side (x-z) and top (x-y) projections of the foot paths for every MI."""
-    fig, axes = plt.subplots(2, len(legs), figsize=(3.4 * len(legs), 5.6), constrained_layout=True)
+    fig, axes = plt.subplots(2, len(legs), figsize=(column_width(len(legs), 3.4), 5.6), constrained_layout=True)
     n = len(sweep.runs)
     for c, leg in enumerate(legs):
         i = LEGS.index(leg)
@@ -67,7 +67,7 @@ def plot_sweep_2d(sweep, legs: tuple[str, ...] = ("RF", "RM", "RH"), seconds: fl
 
 def plot_error_distributions(sweeps: dict, legs: tuple[str, ...] = ("RF", "RM", "RH")) -> Figure:
     """Thesis Fig 5.5: distributions of the tracking error per leg and MI, one box per preset."""
-    fig, axes = plt.subplots(1, len(legs), figsize=(3.6 * len(legs), 3.4), sharey=True, constrained_layout=True)
+    fig, axes = plt.subplots(1, len(legs), figsize=(column_width(len(legs), 3.6), 3.4), sharey=True, constrained_layout=True)
     names = list(sweeps)
     width = 0.8 / len(names)
     hatches = ["", "//", ".."]

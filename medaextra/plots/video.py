@@ -8,7 +8,6 @@ of any length needs the memory of one picture (and 14 bytes per tick of contact 
 
 from __future__ import annotations
 
-import base64
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from functools import lru_cache
@@ -170,16 +169,6 @@ class GaitVideo:
     def _picture(self, picture: np.ndarray, now: float) -> None:
         panel = gait_panel(self.t[:self.n], self.contact[:self.n], now, picture.shape[0], title=self.title)
         self.send(np.concatenate([picture, panel], axis=1))
-
-
-def video_html(path: Path | str, width: int | None = None) -> str:
-    """An HTML ``<video>`` element with the file embedded (base64), looping, muted, with controls."""
-    path = Path(path)
-    kind = "mp4" if path.suffix.lower() == ".mp4" else "webm"
-    data = base64.b64encode(path.read_bytes()).decode("ascii")
-    size = f' width="{width}"' if width else ""
-    return (f'<video controls loop muted autoplay playsinline{size}>'
-            f'<source src="data:video/{kind};base64,{data}" type="video/{kind}"></video>')
 
 
 def record(params, path: Path | str, seconds: float, seed: int = 0, sim=None, windows=((0.0, float("inf")),),

@@ -1,14 +1,18 @@
 """Figures of closed-loop walks (:func:`medaextra.experiments.walk.walk` traces): CPG signals, alpha, gait
-diagrams, paths (thesis Figs 5.6-5.8)."""
+diagrams, paths (thesis Figs 5.6-5.8), and the tables beside them (:func:`metrics_table`,
+:func:`alpha_table`, :func:`contact_table`)."""
 
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
 from matplotlib.figure import Figure
 
+from medaextra.data import reference
+from medaextra.experiments.walk import summary
 from medaextra.legs import LEGS
-from medaextra.plots.style import LEG_COLOURS
+from medaextra.plots.style import FULL_WIDTH_IN, LEG_COLOURS, column_width
 
 
 def plot_cpg_signals(records: dict, leg: str = "RF", window: tuple[float, float] = (20.0, 22.0)) -> Figure:
@@ -29,9 +33,15 @@ def plot_cpg_signals(records: dict, leg: str = "RF", window: tuple[float, float]
     return fig
 
 
+ORIGINAL_ALPHA_SERIES: dict[str, np.ndarray] = {"t": np.array(reference.ORIGINAL_ALPHA_TIMES_S),
+                                                 **{leg: np.array(v) for leg, v in reference.ORIGINAL_ALPHA.items()}}
+"""The original's α per leg at its report times (``"t"``, s), as :func:`plot_alpha` draws them (appendix §5)."""
+
+
 def plot_alpha(records: dict, original: dict[str, list[float]] | None = None) -> Figure:
-    """Thesis Fig 5.7: alpha per leg over time, right legs (left panel) and left legs (right panel)."""
-    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.2), sharey=True, constrained_layout=True)
+    """Thesis Fig 5.7: alpha per leg over time, right legs (left panel) and left legs (right panel); with
+    ``original`` (e.g. :data:`ORIGINAL_ALPHA_SERIES`) the original's values as circles."""
+    fig, axes = plt.subplots(1, 2, figsize=(FULL_WIDTH_IN, 3.2), sharey=True, constrained_layout=True)
     styles = ["-", "--", ":"]
     for k, (name, r) in enumerate(records.items()):
         for i, leg in enumerate(LEGS):
@@ -61,7 +71,7 @@ def plot_gait(records: dict, windows: list[tuple[float, float]], commanded_from:
     if source not in records:
         raise ValueError(f"plot_gait: commanded_from = {source!r} is not one of the records {names}")
     rows = names + [f"commanded stance ({source})"]
-    fig, axes = plt.subplots(len(rows), len(windows), figsize=(3.3 * len(windows), 1.5 * len(rows) + 0.4),
+    fig, axes = plt.subplots(len(rows), len(windows), figsize=(column_width(len(windows), 3.3), 1.5 * len(rows) + 0.4),
                              sharey=True, constrained_layout=True, squeeze=False)
     first = records[source]
     for c, (t0, t1) in enumerate(windows):
@@ -98,3 +108,47 @@ def plot_paths(records: dict) -> Figure:
     ax.set_ylabel("y [m]")
     ax.legend(fontsize=7)
     return fig
+
+
+METRICS_SHOWN: dict[str, str] = {
+    "distance_m": "distance [m]", "forward_speed_m_s": "forward [m/s]", "speed_bl_s": "speed [BL/s]",
+    "heading_change_deg": "turn [deg]", "body_height_m": "height [m]", "max_roll_deg": "max roll [deg]",
+    "max_pitch_deg": "max pitch [deg]", "fell": "fell", "on_floor_fraction": "on floor",
+}
+"""The walk metrics (:meth:`medaextra.sim.trace.Trace.metrics`) that :func:`metrics_table` shows, and
+their headers: short enough that the table fits the page column."""
+
+
+def _label(key) -> str:
+    return ", ".join(key) if isinstance(key, tuple) else str(key)
+
+
+def metrics_table(runs: dict) -> pd.DataFrame:
+    """One row per walk of ``runs`` (label or tuple of label parts -> trace): the metrics of
+    :data:`METRICS_SHOWN` under their short headers."""
+    return pd.DataFrame({_label(key): {METRICS_SHOWN[k]: r.metrics()[k] for k in METRICS_SHOWN}
+                         for key, r in runs.items()}).T
+
+
+def alpha_table(trace, times_s=reference.ORIGINAL_ALPHA_TIMES_S, original=reference.ORIGINAL_ALPHA) -> pd.DataFrame:
+    """α of each leg (rows, LEGS order) at the original's report ``times_s`` (the walk's last tick for a time
+    past its end), beside the original's values (``original``: leg -> values at ``times_s``)."""
+    rows = {}
+    for i, leg in enumerate(LEGS):
+        row = {}
+        for t, orig in zip(times_s, original[leg]):
+            k = min(len(trace.t) - 1, int(round(min(t, trace.t[-1]) / 0.01)) - 1)
+            row[f"{t:g} s here"] = trace["alpha"][k, i]
+            row[f"{t:g} s original"] = orig
+        rows[leg] = row
+    return pd.DataFrame(rows).T
+
+
+def contact_table(runs: dict, original=reference.ORIGINAL_CONTACT_FRACTION) -> pd.DataFrame:
+    """Each leg's share of ticks in measured contact, one row per walk of ``runs`` (label or tuple -> trace,
+    :func:`medaextra.experiments.walk.summary`) and per run of the original (``original``: label -> shares)."""
+    rows = {_label(key): {f"{leg} contact": v for leg, v in zip(LEGS, summary(r)["contact_fraction"])}
+            for key, r in runs.items()}
+    for label, fr in original.items():
+        rows[f"original, {label}"] = {f"{leg} contact": v for leg, v in zip(LEGS, fr)}
+    return pd.DataFrame(rows).T

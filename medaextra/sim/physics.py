@@ -47,10 +47,6 @@ class Actuation:
         check_choice("Actuation", "damper_reference", self.damper_reference, ("feedforward", "zero"))
 
 
-SOFT_FOOT_STIFFNESS_N_M: float = 2e4  # chapter 9: compliant foot contacts (a foot sinks about 1.5 mm standing)
-SOFT_FOOT_DAMPING_N_S_M: float = 600.0  # chapter 9: a little over critical, 2 sqrt(k m) = 490 N s/m for m = 18 kg / 6
-
-
 @dataclass(frozen=True, kw_only=True)
 class SimParams:
     """Physics, contact and start-up settings.

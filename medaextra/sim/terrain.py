@@ -191,3 +191,7 @@ class Rough(Terrain):
         height (an upper bound on the ramp there)."""
         x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
         return self._highest(x, y, self.resolution_m)
+
+
+TERRAINS: dict[str, type] = {"plane": Plane, "slope": Slope, "rough": Rough}
+"""The grounds an experiment can walk on, by name (each with its defaults; a new ground is one entry)."""

@@ -26,8 +26,7 @@ from __future__ import annotations
 import math
 import os
 import tempfile
-from contextlib import contextmanager
-from dataclasses import dataclass
+import time
 
 import numpy as np
 
@@ -36,76 +35,11 @@ from medaextra.body.masses import THESIS_SCENE_KG, MassModel, mass_model
 from medaextra.body.robot import JOINTS, RobotGeometry
 from medaextra.body.urdf import body_inertia, urdf_text
 from medaextra.legs import LEGS
-from medaextra.sim.frames import quat_to_matrix, rpy_from_quat, world_to_body
+from medaextra.sim.engine import _quiet_fd2, import_pybullet
+from medaextra.sim.frames import quat_to_matrix, rpy_from_quat
+from medaextra.sim.observation import Observation
 from medaextra.sim.physics import SimParams
 from medaextra.validation import invalid
-
-
-@contextmanager
-def _quiet_fd2():
-    """Silence pybullet's banner, which it writes straight to file descriptor 2."""
-    try:
-        saved = os.dup(2)
-    except OSError:  # no fd 2 (some embedded interpreters)
-        yield
-        return
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 2)
-        yield
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
-        os.close(devnull)
-
-
-def import_pybullet():
-    """``import pybullet`` without its banner on stderr."""
-    with _quiet_fd2():
-        import pybullet
-    return pybullet
-
-
-@dataclass(frozen=True)
-class Observation:
-    """What the robot senses after one control tick.
-
-    Attributes
-    ----------
-    t : float, s (simulated time since reset)
-    q, qd, tau : array, shape (6, 3)
-        Joint angles (rad), velocities (rad/s) and motor torques (N m), TC/CTr/FTi per leg.
-    foot_force : array, shape (6,), N
-        Normal force of the floor on each foot, summed over its contact points and averaged over
-        the tick's substeps.
-    contact : array, shape (6,), bool
-        ``foot_force`` above the contact threshold.
-    foot_pos : array, shape (6, 3), m, world frame (foot-sphere centres)
-    base_pos : array, shape (3,), m, world (the body frame's origin, the abdomen centre; pybullet's
-        own base position is the body link's centre of mass, 0.167 m ahead of it for the thesis masses)
-    base_quat : array, shape (4,) (x, y, z, w)
-    base_vel, base_ang_vel : array, shape (3,), m/s and rad/s, world frame (of the body link's
-        centre of mass)
-    rpy : array, shape (3,), rad (roll, pitch, yaw)
-    failure : str or None
-    """
-    t: float
-    q: np.ndarray
-    qd: np.ndarray
-    tau: np.ndarray
-    foot_force: np.ndarray
-    contact: np.ndarray
-    foot_pos: np.ndarray
-    base_pos: np.ndarray
-    base_quat: np.ndarray
-    base_vel: np.ndarray
-    base_ang_vel: np.ndarray
-    rpy: np.ndarray
-    failure: str | None = None
-
-    def feet_in_body_frame(self) -> np.ndarray:
-        """Foot centres in the robot (body) frame, shape (6, 3), m."""
-        return world_to_body(self.foot_pos, self.base_pos, self.base_quat)
 
 
 class SimulationFailure(RuntimeError):
@@ -147,7 +81,11 @@ class Simulator:
 
     # ---- set-up ----
     def call(self, fn, *args, **kw):
-        """Call the pybullet function ``fn`` on this world's client (``fn`` from :attr:`pybullet`)."""
+        """Call the pybullet function ``fn`` on this world's client (``fn`` from :attr:`pybullet`).
+
+        The joint angles the simulator last read are forgotten (``fn`` may move the joints): the next
+        spring torque reads them again."""
+        self._q_read = None
         return fn(*args, physicsClientId=self.client, **kw)
 
     @property
@@ -182,6 +120,10 @@ class Simulator:
         self._joint_list = [int(j) for j in self.joint_ids.ravel()]
         self.foot_links = np.array([names[f"{leg}_foot"] for leg in LEGS])
         self._foot_slot = {int(link): i for i, link in enumerate(self.foot_links)}
+        self._foot_list = [int(v) for v in self.foot_links]
+        self._q_read: np.ndarray | None = None
+        self.engine_s = 0.0  # wall time inside pybullet's stepSimulation, s
+        self.step_s = 0.0  # wall time inside step(), s (the engine's share of it: engine_s / step_s)
         for link in range(-1, self.call(pb.getNumJoints, self.robot)):
             self.call(pb.changeDynamics, self.robot, link, lateralFriction=p.foot_friction,
                        restitution=0.0)
@@ -197,6 +139,7 @@ class Simulator:
         mass_ratio = self.masses.total_kg / THESIS_SCENE_KG  # the spring and damper are given for the scene
         self._spring = p.actuation.spring_nm_per_rad * mass_ratio
         self._damper = p.actuation.damper_nm * mass_ratio
+        self._damper_forces = [self._damper] * 18
         self._tau_max = p.actuation.max_torque_nm
 
     def base_height_for(self, pose: np.ndarray) -> float:
@@ -226,16 +169,19 @@ class Simulator:
 
     # ---- stepping ----
     def _send(self, targets: np.ndarray, velocities: np.ndarray | None) -> None:
-        pb, a = self._pb, self.params.actuation
+        # motor settings leave the joint angles as they are: pybullet is called directly, not through
+        # :meth:`call` (which forgets the angles last read)
+        pb, a, cid = self._pb, self.params.actuation, self.client
         vel = np.zeros(18) if velocities is None else np.asarray(velocities, float).ravel()
         if a.mode == "spring":
-            self.call(pb.setJointMotorControlArray, self.robot, self._joint_list, pb.VELOCITY_CONTROL,
-                       targetVelocities=vel.tolist(), forces=[self._damper] * 18)
+            pb.setJointMotorControlArray(self.robot, self._joint_list, pb.VELOCITY_CONTROL,
+                                         targetVelocities=vel.tolist(), forces=self._damper_forces,
+                                         physicsClientId=cid)
             return
         for jid, q, v in zip(self._joint_list, targets.ravel(), vel):
-            self.call(pb.setJointMotorControl2, self.robot, jid, pb.POSITION_CONTROL,
-                       targetPosition=float(q), targetVelocity=float(v), force=a.max_torque_nm,
-                       maxVelocity=a.max_velocity_rad_s, positionGain=self._pos_gain, velocityGain=1.0)
+            pb.setJointMotorControl2(self.robot, jid, pb.POSITION_CONTROL, targetPosition=float(q),
+                                     targetVelocity=float(v), force=a.max_torque_nm, maxVelocity=a.max_velocity_rad_s,
+                                     positionGain=self._pos_gain, velocityGain=1.0, physicsClientId=cid)
 
     def step(self, targets: np.ndarray | None = None, velocities: np.ndarray | None = None) -> Observation:
         """Advance one control tick.
@@ -263,36 +209,53 @@ class Simulator:
             self._send(self.targets, velocities)
         elif self.params.actuation.mode == "spring":  # targets kept: the damper's reference is rest
             self._send(self.targets, None)
-        pb = self._pb
-        force = np.zeros(6)
-        slot = self._foot_slot
+        # The hot loop calls pybullet directly (not through :meth:`call`): per substep the spring
+        # torques, one physics step, the foot contacts. Forces are summed in contact order, as floats.
+        pb, cid, robot, slot = self._pb, self.client, self.robot, self._foot_slot
+        step, contacts = pb.stepSimulation, pb.getContactPoints
+        force = [0.0] * 6
         spring = self.params.actuation.mode == "spring"
+        t0 = time.perf_counter()
+        engine = 0.0
         for _ in range(self.params.substeps):
             if spring:
                 self._apply_spring()
-            self.call(pb.stepSimulation)
+            t1 = time.perf_counter()
+            step(physicsClientId=cid)
+            engine += time.perf_counter() - t1
+            self._q_read = None
             for ground in self.ground_ids:
-                for c in self.call(pb.getContactPoints, bodyA=self.robot, bodyB=ground):
+                for c in contacts(bodyA=robot, bodyB=ground, physicsClientId=cid):
                     i = slot.get(c[3])
                     if i is not None:
                         force[i] += c[9]
-        self._force = force / self.params.substeps
+        self._force = np.array(force) / self.params.substeps
+        self.engine_s += engine
         self.tick += 1
-        return self._observe()
+        obs = self._observe()
+        self.step_s += time.perf_counter() - t0
+        return obs
 
     def _apply_spring(self) -> None:
+        """The joint springs' torques for the next physics step, from the joint angles now (those the
+        last observation read when no step came between)."""
         pb = self._pb
-        states = self.call(pb.getJointStates, self.robot, self._joint_list)
-        q = np.array([st[0] for st in states])
-        tau = np.clip(self._spring * (self.targets.ravel() - q), -self._tau_max, self._tau_max)
-        self.call(pb.setJointMotorControlArray, self.robot, self._joint_list, pb.TORQUE_CONTROL,
-                   forces=tau.tolist())
+        q = self._q_read
+        if q is None:
+            states = pb.getJointStates(self.robot, self._joint_list, physicsClientId=self.client)
+            q = np.array([st[0] for st in states])
+        tau = np.minimum(np.maximum(self._spring * (self._target_flat - q), -self._tau_max), self._tau_max)
+        pb.setJointMotorControlArray(self.robot, self._joint_list, pb.TORQUE_CONTROL, forces=tau.tolist(),
+                                     physicsClientId=self.client)
 
     def step_bare(self, n_ticks: int) -> None:
         """Advance ``n_ticks`` ticks with the current targets and no sensing (benchmark baseline)."""
-        pb = self._pb
+        pb, cid = self._pb, self.client
+        t0 = time.perf_counter()
         for _ in range(n_ticks * self.params.substeps):
-            self.call(pb.stepSimulation)
+            pb.stepSimulation(physicsClientId=cid)
+        self.engine_s += time.perf_counter() - t0
+        self._q_read = None
         self.tick += n_ticks
 
     def observe(self) -> Observation:
@@ -300,23 +263,37 @@ class Simulator:
         return self._observe()
 
     @property
+    def targets(self) -> np.ndarray:
+        """The joint targets being sent, shape (6, 3), rad."""
+        return self._targets
+
+    @targets.setter
+    def targets(self, value: np.ndarray) -> None:
+        self._targets = value
+        self._target_flat = np.asarray(value, float).ravel()
+
+    @property
     def t(self) -> float:
         """Simulated time since reset, s."""
         return self.tick * self.params.control_dt_s
 
     def _observe(self) -> Observation:
-        pb = self._pb
-        states = self.call(pb.getJointStates, self.robot, self._joint_list)
-        q = np.array([s[0] for s in states]).reshape(6, 3)
+        pb, cid, robot = self._pb, self.client, self.robot
+        states = pb.getJointStates(robot, self._joint_list, physicsClientId=cid)
+        flat = np.array([s[0] for s in states])
+        q = flat.reshape(6, 3)
         qd = np.array([s[1] for s in states]).reshape(6, 3)
         tau = np.array([s[3] for s in states]).reshape(6, 3)
-        links = self.call(pb.getLinkStates, self.robot, [int(v) for v in self.foot_links],
-                           computeForwardKinematics=1)
+        links = pb.getLinkStates(robot, self._foot_list, computeForwardKinematics=1, physicsClientId=cid)
         feet = np.array([ls[4] for ls in links])
-        pos, quat = self.base_pose()
-        vel, ang = self.call(pb.getBaseVelocity, self.robot)
+        com, quat = pb.getBasePositionAndOrientation(robot, physicsClientId=cid)
+        quat = np.array(quat)
+        rot = quat_to_matrix(quat)
+        pos = np.array(com) - rot @ self._com_local
+        vel, ang = pb.getBaseVelocity(robot, physicsClientId=cid)
         rpy = rpy_from_quat(quat)
-        failure = self._check(q, qd, pos, quat)
+        failure = self._check(q, qd, pos, rot[2, 2])
+        self._q_read = flat  # the angles the next spring torque starts from (no step in between)
         obs = Observation(t=self.t, q=q, qd=qd, tau=tau, foot_force=self._force.copy(),
                           contact=self._force > self.contact_threshold_n, foot_pos=feet, base_pos=pos,
                           base_quat=quat, base_vel=np.array(vel), base_ang_vel=np.array(ang), rpy=rpy,
@@ -327,19 +304,21 @@ class Simulator:
                 raise SimulationFailure(failure)
         return obs
 
-    def _check(self, q, qd, pos, quat) -> str | None:
+    def _check(self, q, qd, pos, up_z: float) -> str | None:
+        """The failure the state shows, or None (``up_z``: the z component of the body's up axis)."""
         t = f"t = {self.t:.3f} s"
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd)) and np.all(np.isfinite(pos))):
+        # one sum is finite when every term is (a huge finite state that overflows it gets the full test)
+        if not math.isfinite(float(q.sum() + qd.sum() + pos.sum())) and not (
+                np.all(np.isfinite(q)) and np.all(np.isfinite(qd)) and np.all(np.isfinite(pos))):
             return f"{t}: the state is not finite (NaN or inf)"
         height = pos[2] - float(self.terrain.height_at(pos[0], pos[1]))
         if height < 0.0:
             return f"{t}: the body went through the floor (body axis {height:.4f} m above the ground)"
         if self.params.mode == "free" and height > FLOAT_AWAY_M:
             return f"{t}: the body left the ground (body axis {height:.2f} m above it)"
-        up_z = quat_to_matrix(quat)[2, 2]
         if up_z < 0.0:
             return f"{t}: the body flipped over (its up axis points {math.degrees(math.acos(up_z)):.0f} deg from vertical)"
-        if np.max(np.abs(qd)) > 100.0 * self.params.actuation.max_velocity_rad_s:
+        if max(qd.max(), -qd.min()) > 100.0 * self.params.actuation.max_velocity_rad_s:
             return f"{t}: joint velocities blew up (max {np.max(np.abs(qd)):.3g} rad/s)"
         return None
 
