@@ -9,6 +9,7 @@ import pytest
 from medaextra import bookcache as B
 from medaextra import cli
 from medaextra.fingerprint import code_fingerprint
+from tests.conftest import copy_repo
 
 nbformat = pytest.importorskip("nbformat")
 jupyter_cache = pytest.importorskip("jupyter_cache")
@@ -31,11 +32,7 @@ def _notebook(path: Path, code: str) -> None:
 @pytest.fixture
 def book(tmp_path):
     """A copy of the package, its data and lock file, and a book of an intro and two chapters."""
-    repo = tmp_path / "repo"
-    shutil.copytree(ROOT / "medaextra", repo / "medaextra", ignore=shutil.ignore_patterns("__pycache__"))
-    shutil.copytree(ROOT / "data", repo / "data")
-    for name in ("requirements.txt", "pyproject.toml"):
-        shutil.copy(ROOT / name, repo / name)
+    repo = copy_repo(tmp_path)
     (repo / "intro.md").write_text("# Intro\n\nProse only.\n")
     for name, code in CHAPTERS.items():
         _notebook(repo / "notebooks" / f"{name}.ipynb", code)

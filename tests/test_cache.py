@@ -14,6 +14,7 @@ from medaextra import settings
 from medaextra.experiments import selforg as S
 from medaextra.experiments.results import SeedResult
 from medaextra.imports import closure as closure_of
+from tests.conftest import copy_repo
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -23,17 +24,10 @@ def _seed_cache(folder):
     return C.ResultCache(folder, fingerprint=C.closure_fingerprint([S.__name__]))
 
 
-def _copy_repo(tmp_path):
-    dst = tmp_path / "repo"
-    shutil.copytree(ROOT / "medaextra", dst / "medaextra", ignore=shutil.ignore_patterns("__pycache__"))
-    shutil.copytree(ROOT / "data", dst / "data")
-    for name in ("requirements.txt", "pyproject.toml"):
-        shutil.copy(ROOT / name, dst / name)
-    return dst
 
 
 def test_fingerprint_changes_with_a_package_constant_and_with_shipped_data(tmp_path):
-    repo = _copy_repo(tmp_path)
+    repo = copy_repo(tmp_path)
     before = C.code_fingerprint(repo)
     assert C.code_fingerprint(repo) == before  # deterministic
     assert before == C.code_fingerprint(ROOT) == C.code_fingerprint()  # the same files, the same fingerprint
@@ -63,7 +57,7 @@ def test_a_seed_is_keyed_by_the_code_it_runs_not_by_figures_or_chapters(tmp_path
     """A self-organization seed's key covers selforg's import closure: the controller, the simulator and the
     gait analysis it runs (medaextra.experiments.selforg imports analysis.footfalls and analysis.gait), not
     the figures, the chapters' helpers, analysis.stats or the notebooks."""
-    repo = _copy_repo(tmp_path)
+    repo = copy_repo(tmp_path)
     shutil.copytree(ROOT / "notebooks", repo / "notebooks", ignore=shutil.ignore_patterns(".*"))
     inputs = {"params": S.canonical_params(S.Cell(seconds=6.0)), "seed": 1}
 

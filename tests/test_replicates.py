@@ -55,27 +55,13 @@ def test_a_dask_cluster_of_two_workers_gives_the_rows_of_one_and_of_two_processe
     assert all(f.equals(one) for f in (two, explicit, from_env))
 
 
-def test_jobs_default_to_medaextra_jobs_else_the_cores(monkeypatch):
-    from medaextra import workers
-
-    class Started(Exception):
-        pass
-
-    sizes = []
-
-    def pool(jobs):  # stands in for the pool: records its size, starts nothing
-        sizes.append(jobs)
-        raise Started
-
-    monkeypatch.setattr(workers, "_pool", pool)
-    monkeypatch.setattr(workers, "available_cores", lambda: 4)
-    monkeypatch.delenv("MEDAEXTRA_DASK", raising=False)
-    monkeypatch.delenv("MEDAEXTRA_JOBS", raising=False)
+def test_jobs_default_to_medaextra_jobs_else_the_cores(monkeypatch, pool_sizes):
+    sizes, PoolStarted = pool_sizes
     p = presets.preset("corrected", alpha=0.1)
-    with pytest.raises(Started):
+    with pytest.raises(PoolStarted):
         R.walk_seeds(p, [1, 2, 3, 4, 5], seconds=4.0)
     monkeypatch.setenv("MEDAEXTRA_JOBS", "3")
-    with pytest.raises(Started):
+    with pytest.raises(PoolStarted):
         R.walk_seeds(p, [1, 2, 3, 4, 5], seconds=4.0)
     assert sizes == [4, 3]
     monkeypatch.setenv("MEDAEXTRA_JOBS", "0")

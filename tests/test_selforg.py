@@ -214,29 +214,15 @@ def test_medaextra_dask_sends_the_seeds_to_that_scheduler(shortest, dask_cluster
     assert S.run_seeds(p, [1, 2], cache_dir=tmp_path).seeds == one.seeds  # cached: the workers run this code
 
 
-def test_jobs_default_to_medaextra_jobs_else_the_cores(monkeypatch):
-    from medaextra import workers
-
-    class Started(Exception):
-        pass
-
-    sizes = []
-
-    def pool(jobs):  # stands in for the pool: records its size, starts nothing
-        sizes.append(jobs)
-        raise Started
-
-    monkeypatch.setattr(workers, "_pool", pool)
-    monkeypatch.setattr(workers, "available_cores", lambda: 4)
-    monkeypatch.delenv("MEDAEXTRA_DASK", raising=False)
-    monkeypatch.delenv("MEDAEXTRA_JOBS", raising=False)
+def test_jobs_default_to_medaextra_jobs_else_the_cores(monkeypatch, pool_sizes):
+    sizes, PoolStarted = pool_sizes
     p = S.Cell(seconds=6.0)
-    with pytest.raises(Started):
+    with pytest.raises(PoolStarted):
         S.run_seeds(p, [1, 2, 3, 4, 5])
     monkeypatch.setenv("MEDAEXTRA_JOBS", "3")
-    with pytest.raises(Started):
+    with pytest.raises(PoolStarted):
         S.run_seeds(p, [1, 2, 3, 4, 5])
-    with pytest.raises(Started):
+    with pytest.raises(PoolStarted):
         S.run_seeds(p, [1, 2, 3, 4, 5], jobs=2)  # an explicit number wins
     assert sizes == [4, 3, 2]
 

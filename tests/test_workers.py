@@ -45,23 +45,12 @@ def test_default_jobs_are_medaextra_jobs_else_the_cores(monkeypatch):
             W.run_parallel(math.sqrt, [4.0, 9.0])
 
 
-def test_run_parallel_without_jobs_uses_the_default(monkeypatch):
-    class Started(Exception):
-        pass
-
-    sizes = []
-
-    def pool(jobs):  # stands in for the pool: records its size, starts nothing
-        sizes.append(jobs)
-        raise Started
-
-    monkeypatch.setattr(W, "_pool", pool)
-    monkeypatch.setattr(W, "available_cores", lambda: 4)
-    monkeypatch.delenv("MEDAEXTRA_JOBS", raising=False)
-    with pytest.raises(Started):
+def test_run_parallel_without_jobs_uses_the_default(monkeypatch, pool_sizes):
+    sizes, PoolStarted = pool_sizes
+    with pytest.raises(PoolStarted):
         W.run_parallel(math.sqrt, [4.0, 9.0])
     monkeypatch.setenv("MEDAEXTRA_JOBS", "3")
-    with pytest.raises(Started):
+    with pytest.raises(PoolStarted):
         W.run_parallel(math.sqrt, [4.0, 9.0])
     monkeypatch.setenv("MEDAEXTRA_JOBS", "1")
     assert W.run_parallel(math.sqrt, [4.0, 9.0]) == [2.0, 3.0]  # one job: in this process
