@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from medaextra.control.controller import ADAPTIVE, ControllerParams
-from medaextra.validation import check_in_range, invalid, replaced
+from medaextra.validation import invalid, replaced
 
 SELFORG_ALPHA: float = 0.03  # chapter 9: the fixed alpha of the selforg preset (its alpha scan)
 
@@ -121,9 +121,7 @@ def preset(name: str, alpha: float | str | None = None) -> ControllerParams:
         params = replaced(params, entry.controller, "preset")
     own = params.alpha
     if alpha is not None:
-        if alpha != ADAPTIVE:
-            check_in_range("preset", "alpha", alpha, 0.0, 10.0)
-        params = replace(params, alpha=alpha)
+        params = replace(params, alpha=alpha)  # ControllerParams checks it
     ratio = next((e.neighbour_ratio for e in reversed(entries) if e.neighbour_ratio is not None), None)
     if ratio is None:
         return params

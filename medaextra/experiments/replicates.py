@@ -103,18 +103,11 @@ def walk_seeds(params: ControllerParams, seeds, seconds: float, jobs: int | None
         Non-negative, 1 to :data:`MAX_SEEDS` of them; duplicates run once.
     seconds : float
         Each walk's length, s (see :func:`medaextra.experiments.walk.walk`).
-    jobs : int or None
-        Worker processes (:func:`medaextra.workers.run_parallel`, capped at the available cores); None:
-        ``MEDAEXTRA_JOBS``, else every core (:func:`medaextra.workers.default_jobs`). Not used with a
-        scheduler's address.
-    scheduler : None, ``"local"`` or a Dask scheduler address
-        Run on a Dask cluster (``"local"`` starts one with ``jobs`` workers). None: the scheduler that
-        ``MEDAEXTRA_DASK`` names, if any, else worker processes
+    jobs, scheduler, timeout_s
+        Where the seeds run, as for :func:`medaextra.experiments.selforg.run_seeds`
         (:func:`medaextra.experiments.cluster.compute`).
     cache_dir : path, optional
         Keep and reuse per-seed rows there.
-    timeout_s : float
-        How long to try to reach a Dask scheduler, s.
     """
     check_instance("walk_seeds", "params", params, ControllerParams)
     seeds = check_seeds("walk_seeds", seeds, MAX_SEEDS)

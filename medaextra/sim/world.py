@@ -306,20 +306,23 @@ class Simulator:
 
     def _check(self, q, qd, pos, up_z: float) -> str | None:
         """The failure the state shows, or None (``up_z``: the z component of the body's up axis)."""
-        t = f"t = {self.t:.3f} s"
+        why = self._failure(q, qd, pos, up_z)
+        return None if why is None else f"t = {self.t:.3f} s: {why}"
+
+    def _failure(self, q, qd, pos, up_z: float) -> str | None:
         # one sum is finite when every term is (a huge finite state that overflows it gets the full test)
         if not math.isfinite(float(q.sum() + qd.sum() + pos.sum())) and not (
                 np.all(np.isfinite(q)) and np.all(np.isfinite(qd)) and np.all(np.isfinite(pos))):
-            return f"{t}: the state is not finite (NaN or inf)"
+            return "the state is not finite (NaN or inf)"
         height = pos[2] - float(self.terrain.height_at(pos[0], pos[1]))
         if height < 0.0:
-            return f"{t}: the body went through the floor (body axis {height:.4f} m above the ground)"
+            return f"the body went through the floor (body axis {height:.4f} m above the ground)"
         if self.params.mode == "free" and height > FLOAT_AWAY_M:
-            return f"{t}: the body left the ground (body axis {height:.2f} m above it)"
+            return f"the body left the ground (body axis {height:.2f} m above it)"
         if up_z < 0.0:
-            return f"{t}: the body flipped over (its up axis points {math.degrees(math.acos(up_z)):.0f} deg from vertical)"
+            return f"the body flipped over (its up axis points {math.degrees(math.acos(up_z)):.0f} deg from vertical)"
         if max(qd.max(), -qd.min()) > 100.0 * self.params.actuation.max_velocity_rad_s:
-            return f"{t}: joint velocities blew up (max {np.max(np.abs(qd)):.3g} rad/s)"
+            return f"joint velocities blew up (max {np.max(np.abs(qd)):.3g} rad/s)"
         return None
 
     def set_joint_angles(self, angles: np.ndarray) -> None:
