@@ -15,6 +15,7 @@ parts:
       - file: notebooks/08_gait
       - file: notebooks/09_self_organized_gait
       - file: notebooks/10_emergence
+      - file: notebooks/12_coordination
       - file: notebooks/11_explore
   - caption: Back matter
     chapters:

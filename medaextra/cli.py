@@ -44,7 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand; the choices of presets, feedback rules and grounds
     come from their registries (a new one is one entry there)."""
     from medaextra.control.feedback import RULES
-    from medaextra.control.presets import PRESETS
+    from medaextra.control.presets import MECHANISMS, PRESETS
     from medaextra.sim.terrain import TERRAINS
 
     parser = argparse.ArgumentParser(
@@ -166,6 +166,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--preset", choices=PRESETS, default="selforg",
                    help="preset (default selforg; emergent: chapter 10's operating point on compliant feet); "
                         "its cells run on compliant joints unless --stiff")
+    p.add_argument("--mechanism", choices=tuple(MECHANISMS), default=None,
+                   help="a coordination mechanism of chapter 12 on the emergent preset's body (implies "
+                        "--preset emergent)")
+    p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", dest="changes",
+                   help="any ControllerParams change, dotted for a group's field, the value as JSON "
+                        "(repeatable), e.g. --set coordination.rule=\"cruse\" --set gate.timeout_s=0.2")
     p.add_argument("--neighbour", type=_number(0.0, 10.0), default=0.0,
                    help="Owaki-style neighbour-load gain (default 0: decoupled legs)")
     p.add_argument("--rule", choices=tuple(RULES), default=None,

@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from medaextra.paths import check_distinct, check_named, check_output
-from medaextra.validation import parse_leg_at, parse_weights
+from medaextra.validation import parse_change, parse_leg_at, parse_weights
 
 
 def _dump(data) -> str:
@@ -277,10 +277,9 @@ def _parse_alpha(text: str):
 
 
 def _preset_alpha(name: str, text: str | None):
-    """``--alpha``: ``adaptive`` (ADAPTIVE), a number, or, when not given, the preset's own alpha."""
-    from medaextra.control.presets import preset
-
-    return preset(name).alpha if text is None else _parse_alpha(text)
+    """``--alpha``: ``adaptive`` (ADAPTIVE), a number, or, when not given, None: the preset's own alpha
+    (left to the preset, so that a preset whose own alpha is 0 is not taken for its control)."""
+    return None if text is None else _parse_alpha(text)
 
 
 def cmd_walk(args: argparse.Namespace) -> int:
@@ -288,9 +287,8 @@ def cmd_walk(args: argparse.Namespace) -> int:
     from medaextra.experiments.walk import sim_for, summary, walk
     from medaextra.sim.trace import OUTPUT_SCHEMA_VERSION
 
-    alpha = _preset_alpha(args.preset, args.alpha)
-    params = preset(args.preset, alpha=alpha)  # ADAPTIVE: adapted with the preset's rule
-    args.alpha = alpha if isinstance(alpha, str) else f"{alpha:g}"
+    params = preset(args.preset, alpha=_preset_alpha(args.preset, args.alpha))  # ADAPTIVE: the preset's rule adapts it
+    args.alpha = params.alpha if isinstance(params.alpha, str) else f"{params.alpha:g}"
     sim = sim_for(args.preset, masses=args.masses)
     check_distinct({"--csv": args.csv, "--video": check_named(args.video, "--video")})
     _output(args.csv, args.force, "--csv")
@@ -334,17 +332,21 @@ def cmd_walk(args: argparse.Namespace) -> int:
 
 def cmd_selforg(args: argparse.Namespace) -> int:
     from medaextra.cache import ResultCache
-    from medaextra.control.presets import preset
+    from medaextra.control.presets import MECHANISMS, SOFT_FEET, preset
     from medaextra.experiments import selforg
     from medaextra.settings import dask_scheduler, default_cache_dir
-    from medaextra.control.presets import SOFT_FEET
     from medaextra.workers import capped_jobs
 
     perturbation = tuple((kind, *parse_leg_at(flag, value)) for kind, flag, values in
                          (("knock", "--knock", args.knock), ("disable", "--disable", args.disable))
                          for value in values)
+    overrides = ()  # a mechanism's changes first: the flags below change it further
+    if args.mechanism is not None:
+        if args.preset not in ("selforg", "emergent"):  # selforg: the flag's default, not asked for
+            raise ValueError(f"--preset = {args.preset!r} is invalid with --mechanism (it runs on the emergent preset)")
+        args.preset, overrides = "emergent", MECHANISMS[args.mechanism][1]
     rule = args.rule or ("neighbour" if args.neighbour else None)
-    overrides = (("feedback.rule", rule),) if rule else ()
+    overrides += (("feedback.rule", rule),) if rule else ()
     if args.neighbour:
         overrides += (("feedback.neighbour_gain", args.neighbour),)
     rule = rule or preset(args.preset).feedback.rule
@@ -359,25 +361,25 @@ def cmd_selforg(args: argparse.Namespace) -> int:
         raise ValueError(f"--rule {args.rule} needs --neighbour G > 0 (preset {args.preset} has no neighbour gain)")
     if args.swing is not None:
         overrides += (("swing_s", args.swing),)
+    overrides += tuple(parse_change(text) for text in args.changes)
     sim = SOFT_FEET if args.soft_feet else ()
     if args.friction is not None:
         sim += (("foot_friction", args.friction),)
     params = selforg.Cell(preset=args.preset, alpha=_preset_alpha(args.preset, args.alpha), mi=args.mi,
-                                   seconds=args.seconds, compliant=not args.stiff,
-                                   perturbation=perturbation, overrides=overrides, sim_overrides=sim,
-                                   terrain=args.terrain, masses=args.masses)
+                          seconds=args.seconds, compliant=not args.stiff, perturbation=perturbation,
+                          overrides=overrides, sim_overrides=sim, terrain=args.terrain, masses=args.masses)
     jobs, note = capped_jobs(args.jobs)  # None: $MEDAEXTRA_JOBS (a bad value is an error now) or the cores
     if note and args.dask is None and dask_scheduler() is None:  # no note for a Dask cluster
         print(f"note: {note}", file=sys.stderr)
     cache = None if args.no_cache else default_cache_dir()
-    if cache is not None:
-        ResultCache(cache)  # a cache path that is a file is an error now, not after the runs
-    result = selforg.run_seeds(params, range(1, args.seeds + 1), jobs=jobs, scheduler=args.dask,
-                               cache_dir=cache)
+    if cache is not None:  # a cache path that is a file is an error now, not after the runs
+        ResultCache(cache)
+    result = selforg.run_seeds(params, range(1, args.seeds + 1), jobs=jobs, scheduler=args.dask, cache_dir=cache)
     from medaextra.sim.trace import OUTPUT_SCHEMA_VERSION
 
-    out = {"schema_version": OUTPUT_SCHEMA_VERSION, "preset": params.preset,
-           "rule": params.controller_params().feedback.rule, **result.to_json()}
+    cp = params.controller_params()
+    out = {"schema_version": OUTPUT_SCHEMA_VERSION, "preset": params.preset, "mechanism": args.mechanism,
+           "rule": cp.feedback.rule, "coordination": cp.coordination.rule, **result.to_json()}
     if args.json:
         print(_dump(out))
     else:

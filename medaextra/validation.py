@@ -9,6 +9,7 @@ so ``None``, strings, booleans and NaN/inf are rejected with the same message fo
 
 from __future__ import annotations
 
+import json
 import math
 import numbers
 from collections.abc import Iterable
@@ -136,6 +137,21 @@ def parse_weights(text: str) -> tuple[float, float, float]:
     if len(values) != 3 or not all(math.isfinite(v) and v >= 0 for v in values):
         raise ValueError(f"--weights = {text!r} is invalid: must be three numbers >= 0, e.g. 0.7,0.1,0.2")
     return values
+
+
+def parse_change(text: str) -> tuple:
+    """``FIELD=VALUE`` of ``--set`` as a ``(field, value)`` override, the value read as JSON (a bare word
+    is a string). Errors name the flag and the text."""
+    field, sep, raw = text.partition("=")
+    if not sep or not field.strip():
+        raise ValueError(f"--set = {text!r} is invalid: expected FIELD=VALUE, e.g. coordination.rule=cruse")
+    try:
+        value = json.loads(raw)
+    except json.JSONDecodeError:
+        value = raw
+    if not isinstance(value, (str, int, float, bool)) or (isinstance(value, float) and value != value):
+        raise ValueError(f"--set = {text!r} is invalid: the value must be a number, true/false or a string")
+    return field.strip(), value
 
 
 def parse_leg_at(flag: str, value: str) -> tuple[str, float]:

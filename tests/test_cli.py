@@ -237,3 +237,28 @@ def test_walk_video_is_written_and_bad_video_options_fail_before_the_walk(capsys
     assert "already exists" in capsys.readouterr().err
     assert cli.main(["walk", "--seconds", "1", "--video", str(tmp_path / "x.mp4"), "--video-from", "2", "--quiet"]) == 2
     assert "--video-from" in capsys.readouterr().err and not (tmp_path / "x.mp4").exists()
+
+
+def test_selforg_mechanism_and_set_reach_the_cell(capsys):
+    args = ["selforg", "--mechanism", "Cruse's rules", "--seeds", "1", "--seconds", "6", "--no-cache", "--json",
+            "--set", "coordination.cruse_gain=0.5", "--set", "gate.timeout_s=0.25"]
+    assert cli.main(args) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["preset"] == "emergent" and res["mechanism"] == "Cruse's rules" and res["coordination"] == "cruse"
+    overrides = dict(map(tuple, res["params"]["overrides"]))
+    assert overrides["coordination.rule"] == "cruse" and overrides["coordination.cruse_gain"] == 0.5
+    assert overrides["gate.timeout_s"] == 0.25 and "tcs" in res["seeds"][0]
+    assert cli.main(["selforg", "--mechanism", "Cruse's rules", "--preset", "thesis", "--seeds", "1"]) == 2
+    assert "--preset = 'thesis' is invalid with --mechanism" in capsys.readouterr().err
+    for bad, named in (("coordination.rule=walknet", "CoordinationParams.rule = 'walknet'"),
+                       ("nofield=1", "'nofield'"), ("gate.timeout_s", "--set = 'gate.timeout_s' is invalid"),
+                       ("gate.timeout_s=[1]", "must be a number")):
+        assert cli.main(["selforg", "--seeds", "1", "--seconds", "6", "--no-cache", "--set", bad]) == 2
+        assert named in capsys.readouterr().err
+
+
+def test_the_coordinated_preset_runs_its_rules_with_its_own_alpha(capsys):
+    base = ["selforg", "--preset", "coordinated", "--seeds", "1", "--seconds", "6", "--no-cache", "--json"]
+    assert cli.main(base) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["coordination"] == "cruse" and res["params"]["alpha"] == 0.0 and res["rule"] == "local"

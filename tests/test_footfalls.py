@@ -76,3 +76,16 @@ def test_duty_factor_is_the_contact_share_and_nan_without_ticks():
         warnings.simplefilter("error")  # an empty window is undefined, quietly: no numpy warning
         empty = footfalls.duty_factor(contact[4:])
     assert empty.shape == (6,) and np.isnan(empty).all()
+
+
+def test_tripod_coordination_strength_is_one_for_a_perfect_tripod_and_falls_with_the_spread():
+    from medaextra.analysis.footfalls import synthetic_contact, tripod_coordination
+
+    c, t = synthetic_contact((0.5, 0.0, 0.5, 0.0, 0.5, 0.0), 0.5, 0.6, 10.0)
+    tcs = tripod_coordination(c, t, after_s=1.0)
+    assert len(tcs) >= 30 and np.allclose(tcs, 1.0)
+    d = 0.02  # cycles between the legs of a tripod: onsets 0, d, 2d, swing 0.2 s -> (0.2 - 2 x 0.01) / (0.2 + 2 x 0.01)
+    c, t = synthetic_contact((0.5 + d, 0.0, 0.5 + 2 * d, d, 0.5, 2 * d), 0.5, 0.6, 10.0)
+    np.testing.assert_allclose(tripod_coordination(c, t, after_s=1.0), 0.18 / 0.22, atol=1e-9)
+    c, t = synthetic_contact(tuple(np.arange(6) / 6), 0.5, 0.6, 10.0)  # a wave: never three swing together
+    assert np.all(tripod_coordination(c, t, after_s=1.0) == 0)

@@ -98,3 +98,22 @@ def test_the_neighbour_rule_overrides():
     p = P.with_overrides(P.preset("selforg"), P.neighbour_rule(0.01))
     assert p.feedback.rule == "neighbour" and p.feedback.neighbour_gain == 0.01
     assert P.neighbour_rule(0.02, "tegotae") == (("feedback.rule", "tegotae"), ("feedback.neighbour_gain", 0.02))
+
+
+def test_coordinated_is_the_emergent_body_with_cruses_rules_and_no_load_into_the_cpgs():
+    c, e = P.preset("coordinated"), P.preset("emergent")
+    assert c.coordination.rule == "cruse" and c.alpha == 0 and c.feedback.neighbour_gain == 0
+    assert c.gate == e.gate and c.mi == e.mi and c.swing_s == e.swing_s  # the touch-down gate stays
+    assert c.feedback.rule == "local" and c.adaptation == e.adaptation
+    assert P.sim_changes("coordinated") == P.sim_changes("emergent")
+    assert P.preset("coordinated", alpha=0.0) == c  # its own alpha: the same experiment, so the same cache key
+    assert P.with_overrides(e, P.MECHANISMS["Cruse's rules"][1]) == c  # the chapter's mechanism of that name
+    assert P.preset("emergent", alpha=0.0).coordination.rule == "none"  # the control: every coupling off
+
+
+def test_every_mechanism_is_a_valid_change_of_the_emergent_preset():
+    for name, (about, changes) in P.MECHANISMS.items():
+        params = P.with_overrides(P.preset("emergent"), changes)
+        assert about and params.mi == P.EMERGENT_MI, name
+        if dict(changes).get("alpha") == 0.0:
+            assert params.feedback.neighbour_gain == 0.0 and params.coordination.active, name

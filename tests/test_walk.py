@@ -50,3 +50,19 @@ def test_a_varied_robot_really_walks_varied():
     assert varied.mass_kg == heavy.total_kg == base.mass_kg + 6.0
     assert varied.foot_force[-50:].sum(axis=1).mean() == pytest.approx(varied.weight_n, rel=0.1)
     assert not np.allclose(varied.q, base.q)
+
+
+def test_a_load_pulse_reaches_the_controller_but_not_the_body():
+    from medaextra.control.presets import preset
+    from medaextra.experiments.walk import PULSE_S, Perturbation, walk
+
+    params = preset("corrected", alpha=0.1)
+    plain = walk(params, seconds=3.2, seed=2)
+    pulsed = walk(params, seconds=3.2, seed=2, perturbations=(Perturbation("pulse", "LM", 3.0, newtons=80.0),))
+    k = int(np.searchsorted(plain.t, 3.0 - 1e-9))  # the tick at t = 3.0 s, where the pulse starts
+    np.testing.assert_array_equal(plain.foot_force[:k + 1], pulsed.foot_force[:k + 1])  # the body feels nothing
+    read = pulsed["force_bar"][:, 4] - plain["force_bar"][:, 4]  # LM
+    assert read[k - 1] == 0 and read[k] == 80.0 / 4 and np.all(read[k + 1:k + 5] > 30)  # the average fills up
+    assert np.all(read[k:k + int(round(PULSE_S / 0.01))] > 0)  # five ticks of pulse
+    with pytest.raises(ValueError, match="Perturbation.newtons"):
+        Perturbation("pulse", "LM", 3.0, newtons=float("nan"))

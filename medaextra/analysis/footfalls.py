@@ -218,3 +218,57 @@ def synthetic_contact(phases_cycles, period_s: float, duty: float, seconds: floa
             lo = (k + ph) * period_s + (rng.normal(0, jitter_s) if jitter_s else 0.0)
             c[(t >= lo) & (t < lo + (1 - duty) * period_s), i] = False
     return c, t
+
+
+TRIPODS: tuple[tuple[int, int, int], ...] = ((0, 2, 4), (1, 3, 5))
+"""The two tripods (LEGS indices): {RF, RH, LM} and {RM, LF, LH}; the middle leg (LM, RM) is last."""
+
+
+def swing_intervals(contact: np.ndarray, t: np.ndarray) -> list[np.ndarray]:
+    """Per leg, its complete swings as rows ``(lift-off, touch-down)``, s (shape (k, 2)), from contacts (m, 6)."""
+    c = np.asarray(contact, bool)
+    t = np.asarray(t, float)
+    out = []
+    for i in range(c.shape[1]):
+        edges = np.diff(c[:, i].astype(int))
+        lifts, downs = t[1:][edges < 0], t[1:][edges > 0]
+        rows = [(lo, downs[downs > lo][0]) for lo in lifts if np.any(downs > lo)]
+        out.append(np.array(rows, float).reshape(-1, 2))
+    return out
+
+
+def tripod_coordination(contact: np.ndarray, t: np.ndarray, after_s: float = 0.0) -> np.ndarray:
+    """Tripod coordination strength per tripod step (Wosnitza et al. 2013, as usually summarised):
+    for each swing of a tripod's middle leg after ``after_s``, the swings of the tripod's other two legs
+    whose midpoints lie nearest to it (within half that leg's step), ``t1`` = latest touch-down -
+    earliest lift-off of the three, ``t2`` = the time all three swing together, TCS = ``t2 / t1``
+    in [0, 1] (1: the three swing exactly together). A step where another leg has no such swing has TCS 0.
+
+    Returns
+    -------
+    array, shape (steps,)
+    """
+    swings = swing_intervals(contact, t)
+    out = []
+    for tripod in TRIPODS:
+        middle = swings[tripod[2]]
+        for lo, hi in middle[middle[:, 0] >= after_s]:
+            centre, rows = 0.5 * (lo + hi), [(lo, hi)]
+            for leg in tripod[:2]:
+                s = swings[leg]
+                if not len(s):
+                    break
+                mid = s.mean(axis=1)
+                k = int(np.argmin(np.abs(mid - centre)))
+                step = np.median(np.diff(s[:, 0])) if len(s) > 1 else np.inf
+                if abs(mid[k] - centre) > 0.5 * step:
+                    break
+                rows.append(tuple(s[k]))
+            if len(rows) < 3:
+                out.append(0.0)
+                continue
+            r = np.array(rows)
+            t1 = r[:, 1].max() - r[:, 0].min()
+            t2 = max(0.0, r[:, 1].min() - r[:, 0].max())
+            out.append(t2 / t1 if t1 > 0 else 0.0)
+    return np.array(out)

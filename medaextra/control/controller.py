@@ -32,6 +32,7 @@ import numpy as np
 from medaextra.body.masses import CONTACT_THRESHOLD_FRACTION, mass_model
 from medaextra.body.robot import RobotGeometry
 from medaextra.body.trajectories import STRAIGHT_DUTY
+from medaextra.control.coordination import CoordinationParams, Orbit, coordinated
 from medaextra.control.cpg import MIN_OSCILLATING_MI, CPGParams, limit_cycle, period, so2_step
 from medaextra.control.feedback import (
     FeedbackParams,
@@ -69,8 +70,7 @@ class ControllerParams:
     online_kernel : ``"sigma"`` or ``"trained"``
         Evaluate the network as the original's C++ did, ``exp(-d^2 / sigma_leg)`` (bug 2), or with the
         kernel it was trained with (:func:`medaextra.control.networks.online_denominators`).
-    forward_model : ForwardModelParams
-    learner : DualRateParams
+    forward_model : ForwardModelParams; learner : DualRateParams
     alpha : float or :data:`ADAPTIVE`
         ``ADAPTIVE`` (``"adaptive"``, the default, as the thesis): set each tick by the ``adaptation`` rule;
         a number: a fixed feedback strength.
@@ -87,6 +87,8 @@ class ControllerParams:
         The feedback rule (``local``: the thesis's; ``neighbour``: an Owaki-style term).
     gate : GateParams
         The touch-down gate and the held foot's descent.
+    coordination : CoordinationParams
+        A mechanism on the step phase (:mod:`medaextra.control.coordination`), after the gate.
     initial_phases : ``"identical"`` or ``"random"``
         ``identical``: every CPG starts at (0, 0) (bug 5); ``random``: on its limit cycle at a phase
         drawn from the seed.
@@ -117,6 +119,7 @@ class ControllerParams:
     force: ForceParams = field(default_factory=ForceParams)
     feedback: FeedbackParams = field(default_factory=FeedbackParams)
     gate: GateParams = field(default_factory=GateParams)
+    coordination: CoordinationParams = field(default_factory=CoordinationParams)
     initial_phases: Literal["identical", "random"] = "identical"  # bug 5
     hold_angle_deg: float = 130.0  # feedback.hold_point: a loaded unit stops at 124-134 deg (alpha F 0.12-0.3)
     hold_lead: float = 0.06  # design choice: the hold point just before lift-off (chapter 9 moves it)
@@ -142,6 +145,7 @@ class ControllerParams:
         check_instance(owner, "force", self.force, ForceParams)
         check_instance(owner, "feedback", self.feedback, FeedbackParams)
         check_instance(owner, "gate", self.gate, GateParams)
+        check_instance(owner, "coordination", self.coordination, CoordinationParams)
         if self.force.stand_window_s[1] > self.targets_start_s:
             raise invalid(owner, "force", self.force.stand_window_s,
                           f"a standing window that ends by targets_start_s ({self.targets_start_s})")
@@ -180,8 +184,7 @@ class ControllerModel:
 
     Attributes
     ----------
-    network : PremotorNetwork
-    cpg : CPGParams
+    network : PremotorNetwork; cpg : CPGParams
     duty : array, shape (6,)
         Stance fraction of each leg's network (its contact label above 0.5 at the centres).
     start_state : array, shape (6, 2)
@@ -196,6 +199,8 @@ class ControllerModel:
         Control tick, s.
     geometry : RobotGeometry
         For the held foot's descent (forward and inverse kinematics).
+    orbit : Orbit or None; period_s : float
+        The limit cycle by step phase for a phase mechanism (None without one); the CPG's period, s.
     """
 
     network: PremotorNetwork
@@ -207,6 +212,8 @@ class ControllerModel:
     scale: np.ndarray
     dt_s: float
     geometry: RobotGeometry
+    orbit: Orbit | None = None
+    period_s: float = 0.0
 
 
 def build_model(params: ControllerParams, network: PremotorNetwork | None = None, masses: str = "thesis",
@@ -222,7 +229,8 @@ def build_model(params: ControllerParams, network: PremotorNetwork | None = None
                            start_state=net.centers[:, 0].copy(), denominators=online_denominators(params.online_kernel),
                            threshold_n=contact_threshold_fraction * kg * gravity_m_s2,
                            scale=np.full(6, params.force.scale(kg, gravity_m_s2)), dt_s=float(dt_s),
-                           geometry=geometry or RobotGeometry())
+                           geometry=geometry or RobotGeometry(), period_s=period(params.mi) * float(dt_s),
+                           orbit=Orbit.of(net.phase, params.mi) if params.coordination.active else None)
 
 
 @dataclass(frozen=True)
@@ -241,6 +249,9 @@ class ControllerState:
     stand_sum: np.ndarray  # (6,) summed F_bar in the standing window
     scale: np.ndarray  # (6,) F_bar -> F_tilde (per leg once the standing window has been measured)
     stand_n: int = 0
+    load_lp: np.ndarray | None = None  # (6,) the phase mechanism's: low-passed load, reset armed (bool), s held
+    armed: np.ndarray | None = None
+    rule_held_s: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -279,7 +290,7 @@ def initial_state(params: ControllerParams, model: ControllerModel, rng: np.rand
     z = np.zeros(6)
     return ControllerState(o=o, a=np.zeros((6, 2)), lp=z.copy(), k_fast=z.copy(), k_slow=z.copy(), error_mean=z.copy(), alpha=z.copy(),
                            force_buffer=np.zeros((6, params.force.window)), hold_time=z.copy(), stand_sum=z.copy(),
-                           scale=model.scale.copy())
+                           scale=model.scale.copy(), load_lp=z.copy(), armed=np.ones(6, bool), rule_held_s=z.copy())
 
 
 def controller_step(state: ControllerState, inputs: Sensing, model: ControllerModel,
@@ -301,10 +312,22 @@ def controller_step(state: ControllerState, inputs: Sensing, model: ControllerMo
     feedback = cpg_input(drive, state.a)
     o, a = so2_step(state.o, model.cpg, feedback)
     hold_time = state.hold_time
-    if params.gate.mode != "none" and t > params.targets_start_s:
-        o, a, hold_time = gate(state.o, state.a, state.hold_time, o, a, model.network.phase(state.o),
-                               model.network.phase(o), raw > model.threshold_n, model.duty, model.start_state,
-                               params.gate, model.dt_s)
+    load_lp, armed, rule_held = state.load_lp, state.armed, state.rule_held_s
+    gated = params.gate.mode != "none" and t > params.targets_start_s
+    coordinating = params.coordination.active and t > params.learning_start_s
+    if gated or coordinating:
+        phase_prev, phase_new = model.network.phase(state.o), model.network.phase(o)
+    if gated:
+        o, a, hold_time = gate(state.o, state.a, state.hold_time, o, a, phase_prev, phase_new, raw > model.threshold_n,
+                               model.duty, model.start_state, params.gate, model.dt_s)
+    if coordinating:
+        psi, moved, load_lp, armed, rule_held = coordinated(
+            phase_prev, model.network.phase(o) if gated else phase_new, model.duty, f_tilde, load_lp, armed,
+            rule_held, model.period_s, model.dt_s, params.coordination)
+        if moved.any():
+            placed = model.orbit.at(psi)
+            o = np.where(moved[:, None], placed, o)
+            a = np.where(moved[:, None], np.arctanh(np.clip(placed, -0.999999, 0.999999)), a)
     out = model.network.predict(o, model.denominators)  # (6, 4)
     targets = out[:, :3]
     if params.gate.descent_m_s > 0 and np.any(hold_time > 0):
@@ -321,7 +344,8 @@ def controller_step(state: ControllerState, inputs: Sensing, model: ControllerMo
         else:
             alpha = np.full(6, float(params.alpha))
     new = ControllerState(o=o, a=a, lp=lp, k_fast=kf, k_slow=ks, error_mean=e_mean, alpha=alpha, force_buffer=buf,
-                          hold_time=hold_time, stand_sum=stand_sum, scale=scale, stand_n=stand_n)
+                          hold_time=hold_time, stand_sum=stand_sum, scale=scale, stand_n=stand_n, load_lp=load_lp,
+                          armed=armed, rule_held_s=rule_held)
     return new, StepOutput(targets=targets, fp=out[:, 3], predicted=g, contact=contact, error=err,
                            force_bar=f_bar, force_tilde=f_tilde, feedback=feedback)
 

@@ -81,10 +81,46 @@ REGISTRY: dict[str, Preset] = {
         ("feedback.rule", "tegotae"),
     ), sim=SOFT_FEET, neighbour_ratio=EMERGENT_NEIGHBOUR_RATIO,
         about="chapter 10's operating point: Tegotae neighbour load, a fixed swing time, compliant feet"),
+    "coordinated": Preset("selforg", controller=(
+        ("alpha", 0.0), ("mi", EMERGENT_MI), ("swing_s", EMERGENT_SWING_S), ("adaptation", "budget"),
+        ("coordination.rule", "cruse"),
+    ), sim=SOFT_FEET, about="chapter 12's winner: Cruse's rules 1-3 on the step phase and the touch-down gate, no "
+                            "load into the CPGs, on chapter 10's body (its control: emergent at alpha 0)"),
 }
 """Every preset, by name (a new preset is one entry; the command line offers these names)."""
 
 PRESETS: tuple[str, ...] = tuple(REGISTRY)
+
+PHASE_ONLY: tuple = (("alpha", 0.0), ("feedback.rule", "local"), ("feedback.neighbour_gain", 0.0))
+"""No load into the CPG's input: a phase mechanism alone (the touch-down gate of the body stays)."""
+
+MECHANISMS: dict[str, tuple[str, tuple]] = {
+    "own load": ("the thesis's rule: each leg's own load into its CPG (alpha F_i)",
+                 (("feedback.rule", "local"),)),
+    "additive Tegotae": ("chapter 10: own load minus weighted neighbour load, into the CPG", ()),
+    "Tegotae on the phase": ("Owaki's form on the step phase, the hold at late stance, Owaki's weights",
+                             PHASE_ONLY + (("coordination.rule", "tegotae"), ("coordination.weighting", "owaki"))),
+    "Tegotae, back to front": ("the same, weights normalised per leg, the leg behind weighing most",
+                               PHASE_ONLY + (("coordination.rule", "tegotae"),
+                                             ("coordination.weighting", "back-to-front"))),
+    "touch-down reset": ("the phase set to touch-down when the low-passed load rises (hysteresis)",
+                         PHASE_ONLY + (("coordination.reset", True), ("gate.mode", "none"),
+                                       ("gate.descent_m_s", 0.0))),
+    "Cruse's rules": ("rules 1-3 on the phase (no load), with the body's touch-down gate: the coordinated preset",
+                      PHASE_ONLY + (("coordination.rule", "cruse"),)),
+    "Cruse, no gate": ("the same without the touch-down hold and reset",
+                       PHASE_ONLY + (("coordination.rule", "cruse"), ("gate.mode", "none"), ("gate.descent_m_s", 0.0))),
+    "Cruse, noise-free design": ("rule 2 delayed 50 ms, no contralateral excitation: best in the noise-free model",
+                                 PHASE_ONLY + (("coordination.rule", "cruse"), ("coordination.rule2_delay_s", 0.05),
+                                               ("coordination.rule2_contra", 0.0), ("coordination.rule3_contra", 0.0))),
+    "Cruse + reset": ("Cruse's rules with the hysteresis reset instead of the gate",
+                      PHASE_ONLY + (("coordination.rule", "cruse"), ("coordination.reset", True), ("gate.mode", "none"),
+                                    ("gate.descent_m_s", 0.0))),
+    "Cruse + Tegotae": ("Cruse's rules and Tegotae on the phase (back to front)",
+                        PHASE_ONLY + (("coordination.rule", "tegotae+cruse"),)),
+}
+"""Chapter 12's coordination mechanisms on one body: name -> (one line, ControllerParams changes on the
+``emergent`` preset; :func:`medaextra.experiments.coordination.mechanism_cell` makes the cell)."""
 
 
 def chain(name: str) -> list[Preset]:
@@ -110,7 +146,11 @@ def preset(name: str, alpha: float | str | None = None) -> ControllerParams:
         swing time :data:`EMERGENT_SWING_S` (the stance share falls with MI), the ``tegotae`` rule with
         ``g = alpha x`` :data:`EMERGENT_NEIGHBOUR_RATIO`, alpha :data:`EMERGENT_ALPHA`, the error-budget
         gain when adaptive, on compliant feet; ``alpha=0`` is its control, every load-driven coupling off
-        (own and neighbour feedback, the touch-down hold, reset and descent).
+        (own and neighbour feedback, the touch-down hold, reset and descent). ``coordinated``: chapter
+        12's winner on the ``emergent`` preset's body (the same MI, swing time and feet), Cruse's rules
+        on the step phase (:mod:`medaextra.control.coordination`) with the touch-down gate and no load
+        into the CPGs: its alpha is 0 (so ``alpha=0`` is the preset itself), its control is ``emergent``
+        at ``alpha=0``.
     alpha : float, ADAPTIVE or None
         None: the preset's own (adaptive for ``thesis`` and ``corrected``); a number: fixed;
         :data:`ADAPTIVE`: adapted by the preset's ``adaptation`` rule.
@@ -148,9 +188,11 @@ def neighbour_rule(gain: float, rule: str = "neighbour") -> tuple:
 
 
 def uncoupled(params: ControllerParams) -> ControllerParams:
-    """``params`` with every load-driven coupling off: alpha 0, no neighbour load, no touch-down gate."""
+    """``params`` with every coupling between the legs off: alpha 0, no neighbour load, no touch-down gate,
+    no phase mechanism."""
     return replace(params, alpha=0.0, feedback=replace(params.feedback, neighbour_gain=0.0),
-                   gate=replace(params.gate, mode="none", descent_m_s=0.0))
+                   gate=replace(params.gate, mode="none", descent_m_s=0.0),
+                   coordination=replace(params.coordination, rule="none", reset=False))
 
 
 def with_overrides(params: ControllerParams, overrides) -> ControllerParams:

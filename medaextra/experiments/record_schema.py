@@ -60,6 +60,7 @@ SPEC: dict[str, tuple] = {
     "clean_share": ("legs", 0.0, 1.0),
     "contact_duty_factor": ("legs", 0.0, 1.0),
     "commanded_duty_factor": ("legs", 0.0, 1.0),
+    "tcs": ("float", 0.0, 1.0),
     "contact_locked_variants": ("variants", None, None),
     "undefined": ("names", None, None),
 }

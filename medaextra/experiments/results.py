@@ -99,6 +99,9 @@ class SeedResult:
         swing (the foot off for at least 80 ms; :func:`medaextra.analysis.footfalls.swings_per_cycle`).
     contact_duty_factor, commanded_duty_factor : list of 6 float or None
         Measured (footfalls) and commanded stance share per leg after the feedback onset.
+    tcs : float or None
+        Median tripod coordination strength of the measured footfalls after the feedback onset
+        (:func:`medaextra.analysis.footfalls.tripod_coordination`; None without a tripod step).
     undefined : list of str (keys whose value was NaN or infinite, now None)
     """
 
@@ -122,6 +125,7 @@ class SeedResult:
     clean_share: list | None = None
     contact_duty_factor: list | None = None
     commanded_duty_factor: list | None = None
+    tcs: float | None = None
     undefined: list = ()
 
     def view(self, events: Events) -> GaitView:
@@ -252,7 +256,7 @@ class SelforgResult:
         "seed", "locked", "gait_class", "convergence_cycles", "convergence_s", "mean_phases",
         "contact_locked", "contact_gait_class", "contact_convergence_cycles", "contact_convergence_s",
         "contact_mean_phases", "contact_steps_per_cycle", "speed_bl_s", "heading_change_deg", "fell",
-        "alpha_final", "clean_share", "contact_duty_factor", "commanded_duty_factor", "undefined",
+        "alpha_final", "clean_share", "contact_duty_factor", "commanded_duty_factor", "tcs", "undefined",
         "recovery", "contact_recovery", "speed_before_bl_s", "speed_after_bl_s")  # the last four: perturbed runs
     """Per-seed keys of :meth:`to_json` (with ``contact_class`` added)."""
 

@@ -29,6 +29,7 @@ from medaextra.analysis.footfalls import (
     duty_factor,
     footfalls,
     swings_per_cycle,
+    tripod_coordination,
 )
 from medaextra.analysis.gait import analyse, analyse_footfalls, recovery
 from medaextra.body.masses import MASS_MODELS
@@ -224,6 +225,7 @@ def run_seed(params: Cell, seed: int) -> SeedResult:
     out = {"seed": int(seed), **commanded.summary(),
            "clean_share": clean_share(swings_per_cycle(clean, stance, rec.t, after_s=onset)),
            "contact_duty_factor": duty_factor(steps[after]), "commanded_duty_factor": duty_factor(stance[after]),
+           "tcs": _median_or_none(tripod_coordination(steps, rec.t, after_s=onset)),
            **{f"contact_{k}": v for k, v in measured.summary().items()},
            "speed_bl_s": m["speed_bl_s"], "fell": m["fell"], "heading_change_deg": m["heading_change_deg"],
            "phases": commanded.phases, "cycle_starts": commanded.starts, "contact_phases": measured.phases,
@@ -238,6 +240,10 @@ def run_seed(params: Cell, seed: int) -> SeedResult:
         out["speed_after_bl_s"] = rec.path_speed_m_s(first) / BODY_LENGTH_M
     flat = flag_undefined(json_ready(out), {k: v for k, v in out.items() if k not in ("phases", "contact_phases")})
     return SeedResult.from_json(flat)
+
+
+def _median_or_none(values: np.ndarray) -> float | None:
+    return float(np.median(values)) if len(values) else None
 
 
 def footfall_variants(base: FootfallParams) -> dict[str, FootfallParams]:

@@ -32,7 +32,8 @@ def sim_for(preset: str, **changes) -> SimParams:
     return replaced(SimParams(), sim_changes(preset) + tuple(changes.items()), "sim_for")
 
 
-PERTURBATIONS: tuple[str, ...] = ("knock", "disable")
+PERTURBATIONS: tuple[str, ...] = ("knock", "disable", "pulse")
+PULSE_S: float = 0.05  # a load pulse lasts five ticks (longer than the 4-sample force average)
 DISABLED_CTR_RAD: float = np.radians(60.0)  # a disabled leg: femur raised 60 deg, tibia folded to its limit
 
 
@@ -42,28 +43,33 @@ class Perturbation:
 
     Attributes
     ----------
-    kind : ``"knock"`` or ``"disable"``
+    kind : ``"knock"``, ``"disable"`` or ``"pulse"``
         ``knock``: the leg's CPG is moved ``cycles`` of a period along its limit cycle once;
         ``disable``: from then on the leg is folded up off the floor (TC held, CTr at
         :data:`DISABLED_CTR_RAD`, FTi at its flexion limit), as after an amputation; its CPG keeps
-        running but its foot carries nothing.
+        running but its foot carries nothing; ``pulse``: the controller reads ``newtons`` more on the
+        leg's foot for :data:`PULSE_S` (a load pulse the body does not feel, for phase responses).
     leg : str
         A leg name (:data:`medaextra.legs.LEGS`).
     at_s : float
         When, s.
     cycles : float
         ``knock`` only: how far the CPG is moved (0.5: half a cycle).
+    newtons : float
+        ``pulse`` only: the extra force read, N (default 30 N, about one leg's share of the 18-kg robot).
     """
     kind: str
     leg: str
     at_s: float
     cycles: float = 0.5
+    newtons: float = 30.0
 
     def __post_init__(self) -> None:
         check_choice("Perturbation", "kind", self.kind, PERTURBATIONS)
         check_choice("Perturbation", "leg", self.leg, LEGS)
         check_in_range("Perturbation", "at_s", self.at_s, 1e-9, MAX_SECONDS)
         check_finite("Perturbation", "cycles", self.cycles)
+        check_in_range("Perturbation", "newtons", self.newtons, -1000.0, 1000.0)  # N; the robot weighs ~180 N
 
     @property
     def index(self) -> int:
@@ -102,9 +108,11 @@ class ControllerPolicy:
         self.folded[:, 1] = DISABLED_CTR_RAD
         self.folded[:, 2] = self.lo[:, 2]
         self._signals: dict = {}
+        self.extra_n, self.extra_until = np.zeros(6), -1.0
 
     def act(self, k: int, t: float, obs) -> Command:
-        out = self.controller.step(obs.foot_force, t, self.rng.normal(0.0, self.params.force.noise_n, 6))
+        force = obs.foot_force + self.extra_n if t <= self.extra_until else obs.foot_force
+        out = self.controller.step(force, t, self.rng.normal(0.0, self.params.force.noise_n, 6))
         target = (np.minimum(np.maximum(out.targets, self.lo), self.hi)  # np.clip's values, without its overhead
                   if t > self.params.targets_start_s else self.pose.copy())
         if self.disabled.any():
@@ -124,6 +132,12 @@ class ControllerPolicy:
     def disable(self, leg: int) -> None:
         self.disabled[leg] = True
 
+    def pulse(self, leg: int, newtons: float, until_t: float) -> None:
+        """Add ``newtons`` to the force the controller reads on ``leg`` until ``until_t``, s."""
+        self.extra_n = np.zeros(6)
+        self.extra_n[leg] = newtons
+        self.extra_until = until_t
+
 
 class Perturbations:
     """A rollout hook applying :class:`Perturbation` s at the first tick at or after their time."""
@@ -136,6 +150,8 @@ class Perturbations:
             pert = self.pending.pop(0)
             if pert.kind == "knock":
                 policy.knock(pert.index, pert.cycles)
+            elif pert.kind == "pulse":
+                policy.pulse(pert.index, pert.newtons, t + PULSE_S - 1e-9)
             else:
                 policy.disable(pert.index)
 

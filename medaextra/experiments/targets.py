@@ -1,0 +1,135 @@
+"""The coordination study's targets (chapter 12) and how far each measured value is from its target.
+
+Every target is measured over the chapter's random-phase seeds on measured footfalls; a target that
+is not reached keeps its row, with the distance, and one that the chapter cannot measure (no such
+mechanism built) reads ``None``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from medaextra.analysis.gait import TEMPLATES
+from medaextra.experiments.emergence import keeps_pattern, median_recovery, target
+from medaextra.experiments.results import SelforgResult
+
+CLASS_SHARE: float = 0.95  # issue: >= 19/20 seeds in one canonical class
+CONVERGENCE_CYCLES: float = 5.0
+CONTROL_SHARE: float = 0.3
+SPEED_CLASS_SHARE: float = 0.8  # >= 16/20
+TRIPOD_DUTY: tuple[float, float] = (0.50, 0.60)
+TETRAPOD_DUTY: tuple[float, float] = (0.62, 0.70)
+TCS: float = 0.7
+CONTRALATERAL_ERROR: float = 0.05
+TEMPLATE_ERROR: float = 0.05
+KNOCK_CYCLES: float = 3.0
+MIDDLE_LEGS_CYCLES: float = 5.0
+ONE_LEG_CYCLES: float = 10.0
+ROBUST_SHARE: float = 0.8
+STRAIGHT_SHARE: float = 0.8
+SPEED_BL_S: float = 0.5
+COT_RATIO: float = 1.2
+MODEL_DISTANCE: float = 0.1
+
+
+def ratio(a: float | None, b: float | None) -> float | None:
+    """``a / b``, None if either is missing."""
+    return None if a is None or b is None or not b else float(a) / float(b)
+
+
+def band_target(name: str, measured: float | None, low: float, high: float) -> dict:
+    """A target row for a value that must lie in ``[low, high]``: the distance is how far outside it is."""
+    row = target(name, measured, low)
+    row["required"] = f"{low:g}-{high:g}"
+    if row["measured"] is not None:
+        off = max(low - measured, measured - high, 0.0)
+        row.update(met=bool(off == 0.0), distance=float(off))
+    return row
+
+
+def class_fraction(result: SelforgResult, gait: str | tuple) -> float:
+    """Share of the seeds locked (measured footfalls) in the class ``gait`` (or any of several)."""
+    names = (gait,) if isinstance(gait, str) else gait
+    return float(np.mean([s.measured.locked and s.measured.gait_class in names for s in result.seeds]))
+
+
+def mean_duty(result: SelforgResult) -> float | None:
+    duty = [np.mean(s.contact_duty_factor) for s in result.seeds if s.contact_duty_factor is not None]
+    return float(np.mean(duty)) if duty else None
+
+
+def median_tcs(result: SelforgResult) -> float | None:
+    tcs = [s.tcs for s in result.seeds if s.tcs is not None]
+    return float(np.median(tcs)) if tcs else None
+
+
+def contralateral_error(pattern) -> float | None:
+    """Largest distance (cycles) of the three partner pairs' phase difference from half a cycle."""
+    if pattern is None:
+        return None
+    p = np.asarray(pattern, float)
+    d = np.mod(p[:3] - p[3:], 1.0)  # RF-LF, RM-LM, RH-LH
+    return float(np.max(np.abs(d - 0.5)))
+
+
+def template_error(pattern, template: str = "tripod") -> float | None:
+    """Largest circular distance (cycles) of any leg of ``pattern`` from the template's phase."""
+    if pattern is None:
+        return None
+    d = np.mod(np.asarray(pattern, float) - np.asarray(TEMPLATES[template]), 1.0)
+    return float(np.max(np.minimum(d, 1.0 - d)))
+
+
+def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio: float | None,
+                model_distance: float | None, operating_mi: float = 0.1, onset_s: float = 3.0) -> pd.DataFrame:
+    """Every target of the study, measured: rows of :func:`medaextra.experiments.emergence.target`.
+
+    Parameters
+    ----------
+    sweep : MI -> the winner's result, in MI order (the slowest and fastest are the ends)
+    control : the uncoupled control at ``operating_mi``
+    perturbed : the winner's cells of :func:`medaextra.experiments.coordination.winner_cells`, run
+    cot_ratio : cost of transport over the open-loop tripod's
+    model_distance : the largest distance between the model's and the body's pattern over the mechanisms
+    """
+    here, slow, fast = sweep[operating_mi], sweep[min(sweep)], sweep[max(sweep)]
+    duty_by_mi = [mean_duty(r) for r in sweep.values()]
+    knock, middle, one_leg = perturbed["knock"], perturbed["middle legs off"], perturbed["one leg off"]
+    robust = {k: v for k, v in perturbed.items() if k not in ("knock", "middle legs off", "one leg off")}
+    pattern = here.cluster_mean("measured")
+    rows = [
+        target("operating MI: share of seeds in one canonical class", here.agreement("measured").majority_fraction,
+               CLASS_SHARE),
+        target("operating MI: median convergence [cycles]", here.agreement("measured").median_convergence_cycles,
+               CONVERGENCE_CYCLES, larger_is_better=False),
+        target("uncoupled control: share in one canonical class", control.agreement("measured").majority_fraction,
+               CONTROL_SHARE, larger_is_better=False),
+        target("slow end: share in tetrapod or wave", class_fraction(slow, ("tetrapod", "wave")), SPEED_CLASS_SHARE),
+        target("fast end: share in tripod", class_fraction(fast, "tripod"), SPEED_CLASS_SHARE),
+        target("stance share falls with MI (1 = yes)", float(np.all(np.diff(duty_by_mi) < 0)), 1.0),
+        band_target("stance share at the operating MI (tripod)", mean_duty(here), *TRIPOD_DUTY),
+        band_target("stance share at the slow end (tetrapod)", mean_duty(slow), *TETRAPOD_DUTY),
+        target("median TCS at the operating MI", median_tcs(here), TCS),
+        target("contralateral phase: largest |offset - 0.5| [cycles]", contralateral_error(pattern),
+               CONTRALATERAL_ERROR, larger_is_better=False),
+        target("largest leg distance from the tripod template [cycles]", template_error(pattern),
+               TEMPLATE_ERROR, larger_is_better=False),
+        target("adaptive gain: worst share in class over MI (not built)", None, SPEED_CLASS_SHARE),
+        target("knock (half a cycle): median cycles to return", median_recovery(knock, "returned_cycles"),
+               KNOCK_CYCLES, larger_is_better=False),
+        target("both middle legs off: median cycles to relock", median_recovery(middle, "relocked_cycles"),
+               MIDDLE_LEGS_CYCLES, larger_is_better=False),
+        target("one leg off: median cycles to relock", median_recovery(one_leg, "relocked_cycles"), ONE_LEG_CYCLES,
+               larger_is_better=False),
+        target("other grounds: worst share keeping the pattern",
+               min(keeps_pattern(r, pattern) for r in robust.values()) if robust else None, ROBUST_SHARE),
+        target("straight (< 1°/s): share of seeds", here.straight_fraction(onset_s), STRAIGHT_SHARE),
+        target("speed [BL/s]", here.aggregate["mean_speed_bl_s"], SPEED_BL_S),
+        target("cost of transport / open-loop tripod", cot_ratio, COT_RATIO, larger_is_better=False),
+        target("falls (winner's cells)", float(sum(r.aggregate["falls"] for r in (here, slow, fast, *robust.values()))),
+               0.0, larger_is_better=False),
+        target("model vs body: largest pattern distance [cycles]", model_distance, MODEL_DISTANCE,
+               larger_is_better=False),
+    ]
+    return pd.DataFrame(rows).set_index("target")

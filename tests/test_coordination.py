@@ -1,0 +1,153 @@
+"""Phase mechanisms: Tegotae on the phase, Cruse's rules, the touch-down reset, the orbit."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from medaextra.control import coordination as K
+from medaextra.control.controller import build_model, controller_step, initial_state, Sensing
+from medaextra.control.networks import network_for
+from medaextra.control.presets import preset
+from medaextra.legs import LEGS
+
+DUTY = np.full(6, 0.6)
+PERIOD = 0.45
+DT = 0.01
+
+
+@pytest.mark.parametrize("field, value", [("rule", "walknet"), ("weighting", "even"), ("own_gain", -1.0),
+                                          ("cruse_gain", np.nan), ("rule1_contralateral", 1),
+                                          ("hold_timeout_s", 0.0), ("rule2_delay_s", 2.0), ("reset", "yes")])
+def test_bad_parameters_name_the_field(field, value):
+    with pytest.raises(ValueError, match=f"CoordinationParams.{field}"):
+        K.CoordinationParams(**{field: value})
+
+
+def test_reset_thresholds_must_leave_a_hysteresis():
+    with pytest.raises(ValueError, match="reset_down"):
+        K.CoordinationParams(reset_up=0.2, reset_down=0.2)
+
+
+def test_weights_normalised_per_leg_and_back_to_front_weighs_the_leg_behind_most():
+    owaki = K.CoordinationParams(weighting="owaki").weights()
+    i = {leg: n for n, leg in enumerate(LEGS)}
+    assert owaki[i["LM"], i["LF"]] == 0.7 and owaki[i["LM"], i["LH"]] == 0.1 and owaki[i["LM"], i["RM"]] == 0.2
+    assert owaki[i["LF"]].sum() == pytest.approx(0.3)  # the fore leg has no leg in front: lopsided
+    for weighting in ("normalised", "back-to-front"):
+        np.testing.assert_allclose(K.CoordinationParams(weighting=weighting).weights().sum(axis=1), 1.0)
+    btf = K.CoordinationParams(weighting="back-to-front").weights()
+    assert btf[i["LM"], i["LH"]] > btf[i["LM"], i["LF"]]
+
+
+def test_owaki_angle_maps_stance_to_the_second_half_circle():
+    psi = np.array([0.0, 0.3, 0.6 - 1e-12, 0.6, 0.8, 1.0 - 1e-12])
+    theta = K.owaki_angle(psi, DUTY)
+    np.testing.assert_allclose(theta, [np.pi, 1.5 * np.pi, 2 * np.pi, 0.0, 0.5 * np.pi, np.pi], atol=1e-9)
+
+
+def test_tegotae_holds_a_leg_at_its_standing_load_just_at_lift_off():
+    """own_gain 1, F_tilde 1, no neighbour load: the shift cancels the free advance dt / T at theta = 2 pi."""
+    p = K.CoordinationParams(rule="tegotae", own_gain=1.0, neighbour_gain=0.0)
+    psi = np.full(6, 0.6 - 1e-9)
+    shift = K.tegotae_shift(psi, DUTY, np.ones(6), PERIOD, DT, p)
+    np.testing.assert_allclose(shift, -DT / PERIOD, rtol=1e-6)
+    assert np.all(K.tegotae_shift(psi, DUTY, np.zeros(6), PERIOD, DT, p) == 0)
+    early = K.tegotae_shift(np.full(6, 0.1), DUTY, np.ones(6), PERIOD, DT, p)
+    assert np.all(early > 0)  # a loaded leg is hurried through early stance (cos theta < 0)
+
+
+def test_neighbour_load_pushes_a_held_leg_on():
+    p = K.CoordinationParams(rule="tegotae", own_gain=1.0, neighbour_gain=1.0)
+    psi = np.full(6, 0.55)
+    alone = K.tegotae_shift(psi, DUTY, np.eye(6)[0] * 2, PERIOD, DT, p)
+    helped = K.tegotae_shift(psi, DUTY, np.full(6, 2.0), PERIOD, DT, p)
+    assert helped[0] > alone[0]
+
+
+def test_cruse_rule1_holds_the_leg_in_front_of_a_swinging_leg():
+    p = K.CoordinationParams(rule="cruse", rule1_contralateral=False)
+    psi = np.full(6, 0.3)
+    psi[LEGS.index("LH")] = 0.8  # swinging
+    _, blocked = K.cruse_rates(psi, DUTY, PERIOD, p)
+    assert blocked.tolist() == [leg == "LM" for leg in LEGS]
+    _, blocked = K.cruse_rates(psi, DUTY, PERIOD, replace(p, rule1_contralateral=True))
+    assert blocked.tolist() == [leg in ("LM", "RH") for leg in LEGS]
+    lm = LEGS.index("LM")
+    prev = psi.copy()
+    prev[lm] = 0.6 - 1e-4  # about to lift off
+    out, moved, _, _, held = K.coordinated(prev, prev + DT / PERIOD, DUTY, np.ones(6), np.zeros(6), np.ones(6, bool),
+                                           np.zeros(6), PERIOD, DT, p)
+    assert out[lm] == prev[lm] and moved[lm] and held[lm] == DT
+
+
+def test_cruse_rule1_hold_ends_after_the_timeout():
+    p = K.CoordinationParams(rule="cruse", rule1_contralateral=False, hold_timeout_s=0.05)
+    psi = np.full(6, 0.3)
+    psi[LEGS.index("LH")], psi[LEGS.index("LM")] = 0.8, 0.6 - 1e-4
+    out, _, _, _, held = K.coordinated(psi, psi + DT / PERIOD, DUTY, np.ones(6), np.zeros(6), np.ones(6, bool),
+                                       np.full(6, 0.05), PERIOD, DT, p)
+    assert out[LEGS.index("LM")] > 0.6 and held[LEGS.index("LM")] == 0
+
+
+def test_cruse_excitation_only_speeds_late_stance():
+    p = K.CoordinationParams(rule="cruse", rule2_contra=0.0, rule3_contra=0.0)
+    psi = np.full(6, 0.45)  # every leg late in stance: rule 3 from the leg in front
+    rate, _ = K.cruse_rates(psi, DUTY, PERIOD, p)
+    assert np.all(rate >= 1)
+    assert rate[LEGS.index("LH")] > 1 and rate[LEGS.index("LF")] == 1  # no leg in front of LF, rule 2 idle
+    rate, _ = K.cruse_rates(np.full(6, 0.1), DUTY, PERIOD, p)
+    np.testing.assert_array_equal(rate, 1.0)  # early stance runs at the CPG's pace
+
+
+def test_no_mechanism_leaves_the_phase_alone():
+    p = K.CoordinationParams()
+    assert not p.active
+    prev, new = np.linspace(0, 0.9, 6), np.linspace(0, 0.9, 6) + 0.02
+    out, moved, *_ = K.coordinated(prev, new, DUTY, np.ones(6), np.zeros(6), np.ones(6, bool), np.zeros(6),
+                                   PERIOD, DT, p)
+    assert out is new and not moved.any()
+
+
+def test_reset_fires_once_per_touch_down():
+    p = K.CoordinationParams(reset=True)
+    psi = np.full(6, 0.95)  # late swing
+    lp, armed, held = np.zeros(6), np.ones(6, bool), np.zeros(6)
+    fired = []
+    for load in [0.0, 1.0, 1.0, 1.0]:
+        out, moved, lp, armed, held = K.coordinated(psi, psi + 0.001, DUTY, np.full(6, load), lp, armed, held,
+                                                    PERIOD, DT, p)
+        fired.append(bool(moved[0] and out[0] == 0.0))
+    assert fired == [False, False, True, False]  # low-passed 0, 0.2, 0.36 (>= 0.25: reset), then disarmed
+    assert not armed[0]
+
+
+def test_orbit_puts_a_phase_back_on_the_limit_cycle():
+    params = replace(preset("emergent"), coordination=K.CoordinationParams(rule="cruse"))
+    net = network_for(params)
+    orbit = K.Orbit.of(net.phase, params.mi)
+    psi = np.array([0.0, 0.13, 0.42, 0.5, 0.77, 0.99])
+    o = orbit.at(psi)
+    back = net.phase(o)
+    d = np.mod(back - psi + 0.5, 1.0) - 0.5
+    assert np.max(np.abs(d)) < 0.01
+    radius = np.hypot(*orbit.states[0, 1:-1].T)
+    assert np.all(np.abs(np.hypot(o[:, 0], o[:, 1]) - radius.mean()) < 3 * radius.std() + 0.02)
+
+
+def test_controller_runs_a_phase_mechanism_only_after_the_feedback_onset():
+    params = replace(preset("emergent"), coordination=K.CoordinationParams(rule="cruse"))
+    plain = preset("emergent")
+    model, model_plain = build_model(params), build_model(plain)
+    assert model.orbit is not None and model_plain.orbit is None
+    rng = np.random.default_rng(3)
+    s1 = initial_state(params, model, rng)
+    s2 = initial_state(plain, model_plain, np.random.default_rng(3))
+    for k in range(400):
+        t = (k + 1) * 0.01
+        sense = Sensing(force_n=np.full(6, 30.0), noise_n=np.zeros(6), t=t)
+        s1, _ = controller_step(s1, sense, model, params)
+        s2, _ = controller_step(s2, sense, model_plain, plain)
+        if t <= params.learning_start_s:
+            np.testing.assert_array_equal(s1.o, s2.o)
+    assert not np.array_equal(s1.o, s2.o)
