@@ -99,7 +99,7 @@ def test_tables_and_targets_from_results():
     assert T.template_error(np.array(TRIPOD) + [0.02, 0, 0, 0, 0, 0]) == pytest.approx(0.02)
     cell_slow = Cell(preset="coordinated", seconds=20.0, mi=0.05)
     slow = SelforgResult(cell_slow, [_seed(s, True, "tripod", TRIPOD, duty=0.77) for s in range(1, 5)])
-    perturbed = {"knock": good, "middle legs off": good, "one leg off": good, "friction 0.3": good}
+    perturbed = {"knock": good, "middle legs off": good, "one leg off": good, **{k: good for k in T.GROUNDS}}
     goals = T.target_rows({0.05: slow, 0.1: good}, bad, perturbed, 1.1, 0.05)
     assert isinstance(goals, pd.DataFrame) and len(goals) == 21
     assert goals.loc["operating MI: share of seeds in one canonical class", "met"]
@@ -126,13 +126,13 @@ def test_pattern_distance_counts_the_mirror():
 
 def test_winner_cells_perturb_the_coordinated_preset():
     cells = C.winner_cells(at_s=10.0)
-    assert set(C.GROUNDS) < set(cells) and all(c.preset == "coordinated" for c in cells.values())
+    assert set(T.GROUNDS) < set(cells) and all(c.preset == "coordinated" for c in cells.values())
     assert [p.leg for p in cells["middle legs off"].perturbations()] == ["RM", "LM"]
 
 
 def test_ipsilateral_lags_of_the_templates():
     from medaextra.analysis.gait import TEMPLATES
 
-    np.testing.assert_allclose(C.ipsilateral_lags(TEMPLATES["tetrapod"]), [1 / 3] * 4)
-    np.testing.assert_allclose(C.ipsilateral_lags(TEMPLATES["tripod"]), [0.5] * 4)
-    assert C.ipsilateral_lags(None) is None
+    np.testing.assert_allclose(T.ipsilateral_lags(TEMPLATES["tetrapod"]), [1 / 3] * 4)
+    np.testing.assert_allclose(T.ipsilateral_lags(TEMPLATES["tripod"]), [0.5] * 4)
+    assert T.ipsilateral_lags(None) is None

@@ -24,9 +24,9 @@ from medaextra.control.cpg import CPGParams
 from medaextra.control.feedback import hold_point
 from medaextra.control.presets import MECHANISMS
 from medaextra.control.networks import network_for
+from medaextra.experiments.emergence import keeps_pattern
 from medaextra.experiments.results import SelforgResult
 from medaextra.experiments.selforg import Cell
-from medaextra.experiments.targets import class_fraction, contralateral_error, template_error
 from medaextra.experiments.walk import PULSE_S, Perturbation, walk
 from medaextra.legs import LEGS
 from medaextra.validation import check_choice, check_int, invalid
@@ -308,19 +308,8 @@ def winner_cells(at_s: float, preset: str = "coordinated") -> dict[str, Cell]:
             "one leg off": Cell(preset=preset, perturbation=(("disable", "RF", at_s),))}
 
 
-GROUNDS: tuple[str, ...] = ("friction 0.3", "friction 1.0", "5° slope", "rough ground")
-"""The :func:`winner_cells` that change the ground (the robustness target's cells)."""
 
 
-def sweep_classes(sweep: dict, names=("tripod", "tetrapod", "wave", "unclassified")) -> dict[str, np.ndarray]:
-    """Per gait class, the share of seeds locked in it at each MI of ``sweep`` (MI -> result)."""
-    return {n: np.array([class_fraction(r, n) for r in sweep.values()]) for n in names}
-
-
-def majority_text(sweep: dict) -> str:
-    """"MI m: class (share); ..." of the majority class at each MI of ``sweep``."""
-    return "; ".join(f"MI {mi:g}: {r.agreement('measured').majority_class or 'none'} "
-                     f"({r.agreement('measured').majority_fraction:.2f})" for mi, r in sweep.items())
 
 
 def predictions(models: dict, n_starts: int, seconds: float = 20.0, noise: float | None = None) -> dict:
@@ -338,23 +327,8 @@ def model_table(predicted: dict, bodies: dict) -> pd.DataFrame:
     return frame
 
 
-def ipsilateral_lags(pattern) -> list[float] | None:
-    """The four lift-off lags (cycles, in [0, 1)) from each hind or middle leg to the ipsilateral leg in
-    front of it (LH->LM, LM->LF, RH->RM, RM->RF) of a phase vector relative to LH; None for none."""
-    if pattern is None:
-        return None
-    p = dict(zip(LEGS, np.asarray(pattern, float)))
-    pairs = (("LH", "LM"), ("LM", "LF"), ("RH", "RM"), ("RM", "RF"))
-    return [float(np.mod(p[front] - p[behind], 1.0)) for behind, front in pairs]
 
 
-def pattern_report(pattern, template: str = "tetrapod") -> dict:
-    """A phase vector against a template: its ``distance`` (cycles, :func:`targets.template_error`), the
-    partners' largest offset from half a cycle (``contralateral``), the ipsilateral ``lags`` and their
-    largest distance from a third of a cycle (``lag_error``); None values for no pattern."""
-    lags = ipsilateral_lags(pattern)
-    return {"distance": template_error(pattern, template), "contralateral": contralateral_error(pattern),
-            "lags": lags, "lag_error": None if lags is None else max(abs(x - 1 / 3) for x in lags)}
 
 
 def late_swing_response(responses: dict, from_phase: float = 0.8) -> float:
@@ -367,3 +341,35 @@ def largest_distance(table: pd.DataFrame) -> float | None:
     """The largest model-to-body pattern distance of a :func:`model_table` (None if none is defined)."""
     d = [x for x in table["distance [cycles]"] if x is not None and np.isfinite(x)]
     return max(d) if d else None
+
+
+def fitted_models(names, mis, seconds: float, seed: int = 1) -> dict:
+    """:func:`fitted_model` of each mechanism in ``names`` at each MI of ``mis``, keyed ``(name, mi)``, each
+    fitted to one walk of ``seconds`` s of ``seed``."""
+    return {(name, mi): fitted_model(mechanism_cell(name, mi=mi, seconds=seconds), seed=seed) for name in names
+            for mi in mis}
+
+
+def winner_table(reference: SelforgResult, perturbed: dict) -> pd.DataFrame:
+    """The winner's perturbed cells (:func:`winner_cells`, run) beside its level-floor ``reference``: the
+    share of seeds locked on the reference's shared pattern (mirror allowed, within 0.15 cycle), for a
+    knock or a lost leg the share that returned to it or relocked on any pattern and the median cycles it
+    took (measured footfalls), falls and speed."""
+    pattern = reference.cluster_mean("measured")
+    rows = {}
+    for name, r in {"level floor (reference)": reference, **perturbed}.items():
+        rec = [s.measured.recovery for s in r.seeds if s.measured.recovery]
+        relocked = [x["relocked_cycles"] for x in rec if x["relocked_cycles"] is not None]
+        rows[name] = {"keeps the pattern": keeps_pattern(r, pattern),
+                      "relocked": len(relocked) / len(r.seeds) if rec else None,
+                      "cycles to relock": float(np.median(relocked)) if relocked else None,
+                      "falls": r.aggregate["falls"], "speed [BL/s]": r.aggregate["mean_speed_bl_s"]}
+    return pd.DataFrame.from_dict(rows, orient="index")
+
+
+def model_misses(table: pd.DataFrame, tolerance: float = 0.1) -> list[str]:
+    """The mechanisms of a :func:`model_table` where, at some MI, the model's and the body's main patterns
+    lie more than ``tolerance`` apart, or only one of the two has one."""
+    bad = [key[0] for key, row in table.iterrows()
+           if row["distance [cycles]"] is None or not row["distance [cycles]"] <= tolerance]
+    return list(dict.fromkeys(bad))

@@ -13,6 +13,7 @@ import pandas as pd
 from medaextra.analysis.gait import TEMPLATES
 from medaextra.experiments.emergence import keeps_pattern, median_recovery, target
 from medaextra.experiments.results import SelforgResult
+from medaextra.legs import LEGS
 
 CLASS_SHARE: float = 0.95  # issue: >= 19/20 seeds in one canonical class
 CONVERGENCE_CYCLES: float = 5.0
@@ -31,6 +32,10 @@ STRAIGHT_SHARE: float = 0.8
 SPEED_BL_S: float = 0.5
 COT_RATIO: float = 1.2
 MODEL_DISTANCE: float = 0.1
+
+GROUNDS: tuple[str, ...] = ("friction 0.3", "friction 1.0", "5° slope", "rough ground")
+"""The cells of :func:`medaextra.experiments.coordination.winner_cells` that change the ground (the
+robustness target's)."""
 
 
 def ratio(a: float | None, b: float | None) -> float | None:
@@ -96,7 +101,7 @@ def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio:
     here, slow, fast = sweep[operating_mi], sweep[min(sweep)], sweep[max(sweep)]
     duty_by_mi = [mean_duty(r) for r in sweep.values()]
     knock, middle, one_leg = perturbed["knock"], perturbed["middle legs off"], perturbed["one leg off"]
-    robust = {k: v for k, v in perturbed.items() if k not in ("knock", "middle legs off", "one leg off")}
+    robust = {k: perturbed[k] for k in GROUNDS}
     pattern = here.cluster_mean("measured")
     rows = [
         target("operating MI: share of seeds in one canonical class", here.agreement("measured").majority_fraction,
@@ -133,3 +138,35 @@ def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio:
                larger_is_better=False),
     ]
     return pd.DataFrame(rows).set_index("target")
+
+def ipsilateral_lags(pattern) -> list[float] | None:
+    """The four lift-off lags (cycles, in [0, 1)) from each hind or middle leg to the ipsilateral leg in
+    front of it (LH->LM, LM->LF, RH->RM, RM->RF) of a phase vector relative to LH; None for none."""
+    if pattern is None:
+        return None
+    p = dict(zip(LEGS, np.asarray(pattern, float)))
+    pairs = (("LH", "LM"), ("LM", "LF"), ("RH", "RM"), ("RM", "RF"))
+    return [float(np.mod(p[front] - p[behind], 1.0)) for behind, front in pairs]
+
+
+
+def pattern_report(pattern, template: str = "tetrapod") -> dict:
+    """A phase vector against a template: its ``distance`` (cycles, :func:`template_error`), the
+    partners' largest offset from half a cycle (``contralateral``), the ipsilateral ``lags`` and their
+    largest distance from a third of a cycle (``lag_error``); None values for no pattern."""
+    lags = ipsilateral_lags(pattern)
+    return {"distance": template_error(pattern, template), "contralateral": contralateral_error(pattern),
+            "lags": lags, "lag_error": None if lags is None else max(abs(x - 1 / 3) for x in lags)}
+
+
+
+def sweep_classes(sweep: dict, names=("tripod", "tetrapod", "wave", "unclassified")) -> dict[str, np.ndarray]:
+    """Per gait class, the share of seeds locked in it at each MI of ``sweep`` (MI -> result)."""
+    return {n: np.array([class_fraction(r, n) for r in sweep.values()]) for n in names}
+
+
+
+def majority_text(sweep: dict) -> str:
+    """"MI m: class (share); ..." of the majority class at each MI of ``sweep``."""
+    return "; ".join(f"MI {mi:g}: {r.agreement('measured').majority_class or 'none'} "
+                     f"({r.agreement('measured').majority_fraction:.2f})" for mi, r in sweep.items())
