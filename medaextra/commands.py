@@ -276,7 +276,7 @@ def _parse_alpha(text: str):
     return value
 
 
-def _preset_alpha(name: str, text: str | None):
+def _preset_alpha(text: str | None):
     """``--alpha``: ``adaptive`` (ADAPTIVE), a number, or, when not given, None: the preset's own alpha
     (left to the preset, so that a preset whose own alpha is 0 is not taken for its control)."""
     return None if text is None else _parse_alpha(text)
@@ -287,7 +287,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
     from medaextra.experiments.walk import sim_for, summary, walk
     from medaextra.sim.trace import OUTPUT_SCHEMA_VERSION
 
-    params = preset(args.preset, alpha=_preset_alpha(args.preset, args.alpha))  # ADAPTIVE: the preset's rule adapts it
+    params = preset(args.preset, alpha=_preset_alpha(args.alpha))  # ADAPTIVE: the preset's rule adapts it
     args.alpha = params.alpha if isinstance(params.alpha, str) else f"{params.alpha:g}"
     sim = sim_for(args.preset, masses=args.masses)
     check_distinct({"--csv": args.csv, "--video": check_named(args.video, "--video")})
@@ -365,7 +365,7 @@ def cmd_selforg(args: argparse.Namespace) -> int:
     sim = SOFT_FEET if args.soft_feet else ()
     if args.friction is not None:
         sim += (("foot_friction", args.friction),)
-    params = selforg.Cell(preset=args.preset, alpha=_preset_alpha(args.preset, args.alpha), mi=args.mi,
+    params = selforg.Cell(preset=args.preset, alpha=_preset_alpha(args.alpha), mi=args.mi,
                           seconds=args.seconds, compliant=not args.stiff, perturbation=perturbation,
                           overrides=overrides, sim_overrides=sim, terrain=args.terrain, masses=args.masses)
     jobs, note = capped_jobs(args.jobs)  # None: $MEDAEXTRA_JOBS (a bad value is an error now) or the cores

@@ -27,6 +27,7 @@ from medaextra.control.networks import network_for
 from medaextra.experiments.emergence import keeps_pattern
 from medaextra.experiments.results import SelforgResult
 from medaextra.experiments.selforg import Cell
+from medaextra.experiments.targets import mean_duty, median_tcs
 from medaextra.experiments.walk import PULSE_S, Perturbation, walk
 from medaextra.legs import LEGS
 from medaextra.validation import check_choice, check_int, invalid
@@ -73,6 +74,14 @@ def hold_places(params, drives=(0.05, 0.1, 0.15, 0.2, 0.3)) -> dict:
         o = np.tile([np.cos(np.radians(angle)), np.sin(np.radians(angle))], (6, 1))
         out[d] = net.phase(o) / duty
     return out
+
+
+def _walk_phases(cell: Cell, seed: int):
+    """One walk of ``cell``: its controller parameters, network, trace and step phases (m, 6)."""
+    cp = cell.controller_params()
+    net = network_for(cp)
+    rec = walk(cp, seconds=cell.seconds, seed=seed, sim=cell.sim_params())
+    return cp, net, rec, step_phases(rec["cpg"], net)
 
 
 def step_phases(cpg: np.ndarray, network) -> np.ndarray:
@@ -130,10 +139,8 @@ def phase_response(cell: Cell, leg: str = "LM", seed: int = 1, n_phases: int = 2
     """
     check_choice("phase_response", "leg", leg, LEGS)
     check_int("phase_response", "n_phases", n_phases, 1, 1000)
-    cp = cell.controller_params()
-    net = network_for(cp)
-    ref = walk(cp, seconds=cell.seconds, seed=seed, sim=cell.sim_params())
-    t, psi = ref.t, step_phases(ref["cpg"], net)
+    cp, net, ref, psi = _walk_phases(cell, seed)
+    t = ref.t
     j = LEGS.index(leg)
     wraps = np.flatnonzero((np.diff(psi[:, j]) < -0.5) & (t[1:] >= from_s))
     if len(wraps) < 2:
@@ -172,13 +179,6 @@ def load_shares(force_bar: np.ndarray, stance: np.ndarray, stand_n: np.ndarray) 
     return np.nanmean(ratio, axis=0)
 
 
-def _walk_phases(cell: Cell, seed: int):
-    cp = cell.controller_params()
-    net = network_for(cp)
-    rec = walk(cp, seconds=cell.seconds, seed=seed, sim=cell.sim_params())
-    return cp, net, rec, step_phases(rec["cpg"], net)
-
-
 def step_periods(t: np.ndarray, psi: np.ndarray) -> list[np.ndarray]:
     """Per leg, the durations of its complete steps (s) in a phase trace ``psi`` (m, 6) at times ``t``."""
     return [np.diff(t[1:][np.diff(psi[:, i]) < -0.5]) for i in range(psi.shape[1])]
@@ -197,10 +197,8 @@ def fitted_model(cell: Cell, seed: int = 1, from_s: float = 5.0, noisy: bool = T
     loads; the stance shares are the network's; with ``noisy``, the phase noise of one tick of timing
     scatter per step (:func:`tick_jitter`). A rule acting through the CPG's input is not modelled here
     (its phase response is :func:`phase_response`)."""
-    cp = cell.controller_params()
-    net = network_for(cp)
-    rec = walk(cp, seconds=cell.seconds, seed=seed, sim=cell.sim_params())
-    t, psi = rec.t, step_phases(rec["cpg"], net)
+    cp, net, rec, psi = _walk_phases(cell, seed)
+    t = rec.t
     after = t >= from_s
     periods = [p for p in step_periods(t[after], psi[after]) if len(p)]
     if not periods:
@@ -211,11 +209,6 @@ def fitted_model(cell: Cell, seed: int = 1, from_s: float = 5.0, noisy: bool = T
     return PhaseModel(period_s=period, duty=tuple(float(d) for d in net.duty_factor),
                       load_share=tuple(float(b) for b in shares), coordination=cp.coordination,
                       noise=tick_jitter(period, float(rec.dt)) if noisy else 0.0, dt_s=float(rec.dt))
-
-
-def step_periods(t: np.ndarray, psi: np.ndarray) -> list[np.ndarray]:
-    """Per leg, the durations of its complete steps (s) in a phase trace ``psi`` (m, 6) at times ``t``."""
-    return [np.diff(t[1:][np.diff(psi[:, i]) < -0.5]) for i in range(psi.shape[1])]
 
 
 # ---- the chapter's tables ----
@@ -238,22 +231,23 @@ def mechanism_row(result: SelforgResult, onset_s: float = 3.0) -> dict:
     shared pattern and in the majority class, median convergence, TCS, stance share, speed, straightness,
     cost of transport and falls."""
     a = result.agreement("measured")
-    tcs = [s.tcs for s in result.seeds if s.tcs is not None]
     cot = [s.cost_of_transport for s in result.seeds if s.cost_of_transport is not None]
-    duty = [np.mean(s.contact_duty_factor) for s in result.seeds if s.contact_duty_factor is not None]
     return {"locked": a.fraction_locked, "shared pattern": a.cluster_fraction,
             "class": a.majority_class or "-", "in class": a.majority_fraction,
             "convergence [cycles]": a.median_convergence_cycles,
-            "TCS": float(np.median(tcs)) if tcs else None, "duty": float(np.mean(duty)) if duty else None,
+            "TCS": median_tcs(result), "duty": mean_duty(result),
             "speed [BL/s]": result.aggregate["mean_speed_bl_s"], "straight": result.straight_fraction(onset_s),
             "CoT": float(np.median(cot)) if cot else None, "falls": result.aggregate["falls"]}
 
 
 def mechanism_table(results: dict) -> pd.DataFrame:
     """:func:`mechanism_row` of every cell, indexed by its key (a name, or a (name, MI) pair)."""
-    rows = {key: mechanism_row(r) for key, r in results.items()}
-    frame = pd.DataFrame.from_dict(rows, orient="index")
-    if len(frame) and isinstance(next(iter(rows)), tuple):
+    return _by_mechanism(pd.DataFrame.from_dict({key: mechanism_row(r) for key, r in results.items()}, orient="index"))
+
+
+def _by_mechanism(frame: pd.DataFrame) -> pd.DataFrame:
+    """``frame`` with (mechanism, MI) keys as a two-level index (other keys as they are)."""
+    if len(frame) and isinstance(frame.index[0], tuple):
         frame.index = pd.MultiIndex.from_tuples(frame.index, names=["mechanism", "MI"])
     return frame
 
@@ -321,10 +315,7 @@ def predictions(models: dict, n_starts: int, seconds: float = 20.0, noise: float
 
 def model_table(predicted: dict, bodies: dict) -> pd.DataFrame:
     """:func:`model_row` of every predicted key beside the body's result of the same key."""
-    frame = pd.DataFrame({key: model_row(p, bodies[key]) for key, p in predicted.items()}).T
-    if len(frame) and isinstance(frame.index[0], tuple):
-        frame.index = pd.MultiIndex.from_tuples(frame.index, names=["mechanism", "MI"])
-    return frame
+    return _by_mechanism(pd.DataFrame({key: model_row(p, bodies[key]) for key, p in predicted.items()}).T)
 
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from medaextra.analysis.gait import TEMPLATES
+from medaextra.analysis.gait import TEMPLATES, phase_distance
 from medaextra.experiments.emergence import keeps_pattern, median_recovery, target
 from medaextra.experiments.results import SelforgResult
 from medaextra.legs import LEGS
@@ -80,10 +80,7 @@ def contralateral_error(pattern) -> float | None:
 
 def template_error(pattern, template: str = "tripod") -> float | None:
     """Largest circular distance (cycles) of any leg of ``pattern`` from the template's phase."""
-    if pattern is None:
-        return None
-    d = np.mod(np.asarray(pattern, float) - np.asarray(TEMPLATES[template]), 1.0)
-    return float(np.max(np.minimum(d, 1.0 - d)))
+    return None if pattern is None else phase_distance(pattern, TEMPLATES[template])
 
 
 def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio: float | None,
