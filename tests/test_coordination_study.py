@@ -1,5 +1,7 @@
 """The coordination study (chapter 12): mechanism cells, holds, pulses, the fitted model, tables, targets."""
 
+from dataclasses import replace
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -72,6 +74,16 @@ def test_fitted_model_reads_the_period_and_loads_of_a_walk():
     assert model.period_s == pytest.approx(params.period_s, rel=0.15)
     assert np.all(np.array(model.load_share) > 0.2) and np.all(np.array(model.load_share) < 2.0)
     assert model.noise == pytest.approx(C.tick_jitter(model.period_s, 0.01))
+
+
+def test_models_and_predictions_on_two_workers_are_those_of_one():
+    import pickle
+
+    models = C.fitted_models(("Cruse's rules",), (0.1,), seconds=6.0, jobs=2)
+    assert models == C.fitted_models(("Cruse's rules",), (0.1,), seconds=6.0, jobs=1)
+    models = {**models, "no noise": replace(models[("Cruse's rules", 0.1)], noise=0.0)}
+    two, one = C.predictions(models, 20, seconds=6.0, jobs=2), C.predictions(models, 20, seconds=6.0, jobs=1)
+    assert list(two) == list(models) and all(pickle.dumps(two[k]) == pickle.dumps(one[k]) for k in models)
 
 
 def _seed(seed, locked, cls, phases, duty=0.55, tcs=0.8):

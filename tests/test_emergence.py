@@ -97,6 +97,24 @@ def test_the_tripod_offsets_and_antiphase_of_a_pattern():
     assert E.antiphase_errors(np.zeros(6)) == [0.5] * 5 and E.tripod_offsets(None) is None
 
 
+def test_the_settle_sentence_names_the_runs_that_end_off_the_budget():
+    from medaextra.control.learning import BudgetParams
+
+    b = BudgetParams()
+    assert E.settle_text({0.05: (0.02, b.budget + 0.01), 0.15: (b.floor, 0.3)}, b).startswith("Each ends within 0.02")
+    text = E.settle_text({0.05: (0.02, b.budget + 0.01), 0.1: (0.036, b.budget + 0.021)}, b)
+    assert "except at MI 0.1, whose error is still +0.021 from the budget" in text and "MI 0.05" not in text
+
+
+def test_the_antiphase_sentence_names_the_pairs_near_and_far():
+    assert E.antiphase_text(np.array(TRIPOD)) == "RF–LF, RM–LM, RH–LH, LM–LH, RM–RH are within 0.15 cycle of antiphase"
+    off = np.array(TRIPOD, dtype=float)
+    off[0] = np.mod(off[0] + 0.3, 1.0)  # the right fore leg 0.3 cycle off: only RF-LF leaves antiphase
+    assert E.antiphase_text(off).endswith("and RF–LF (0.30 cycle) is not")
+    assert E.antiphase_text(np.zeros(6)).startswith("no pair is within 0.15 cycle")
+    assert E.antiphase_text(None) == "no pattern is shared"
+
+
 def test_targets_are_data_and_the_table_says_the_distance():
     names = [name for name, _, _ in E.TARGETS]
     assert len(names) == len(set(names)) == 15

@@ -22,6 +22,23 @@ def test_event_phases_of_a_known_tripod():
     assert a.gait_class == "tripod" and a.class_distance < 0.03
 
 
+def test_event_phases_take_the_lift_off_nearest_the_legs_mean_phase():
+    ref = np.arange(0.0, 10.0, 1.0)  # the reference leg (LH) lifts off every second
+    steady = ref[:-1] + 0.25  # a leg a quarter cycle behind
+    edge = ref + np.where(np.arange(len(ref)) % 2, 0.02, -0.02)  # in step with the reference, jittering
+    double = np.sort(np.r_[ref[:-1] + 0.6, ref[3] + 0.1])  # 0.6 behind, with one extra lift-off early in cycle 3
+    lift = [steady, edge, double, np.array([]), ref[:-1] + 0.5, ref]
+    phases, periods, starts = G.event_phases(lift)
+    np.testing.assert_allclose(phases[:, 0], 0.25)
+    assert np.allclose(np.abs(np.mod(phases[:, 1] + 0.5, 1.0) - 0.5), 0.02)  # never a missed or doubled cycle
+    np.testing.assert_allclose(phases[:, 2], 0.6)  # the extra lift-off (0.1) is not the nearest to the mean
+    assert np.isnan(phases[:, 3]).all()  # a leg that never lifts off
+    np.testing.assert_allclose(phases[:, 4], 0.5) and np.testing.assert_allclose(phases[:, 5], 0.0)
+    np.testing.assert_allclose(periods, 1.0) and np.testing.assert_allclose(starts, ref[:-1])
+    empty = G.event_phases([np.array([])] * 6)
+    assert empty[0].shape == (0, 6) and len(empty[1]) == 0
+
+
 def test_wave_class_and_direction():
     c, t = footfalls.synthetic_contact(WAVE, period_s=0.7, duty=0.8, seconds=30.0)
     a = G.analyse(c, t)

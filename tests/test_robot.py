@@ -44,6 +44,9 @@ def test_joint_limits_and_initial_pose():
     ("femur_m", (0.1, 0.0, 0.1), r"RobotGeometry\.femur_m = \(0\.1, 0\.0, 0\.1\) is invalid: must be all finite and > 0"),
     ("tibia_m", (0.1, 0.1), r"RobotGeometry\.tibia_m = .* must be a tuple of 3 values"),
     ("tc_x_m", (0.1, 0.2, 0.3), r"RobotGeometry\.tc_x_m = .* strictly decreasing"),
+    ("coxa_m", (0.02, 1e300, 0.02), r"RobotGeometry\.coxa_m = 1e\+300 is invalid: must be in \(0, 1\]"),
+    ("tibia_m", (0.2, 0.2, 2.0), r"RobotGeometry\.tibia_m = 2\.0 is invalid"),
+    ("tc_x_m", (1e300, 0.2, 0.1), r"RobotGeometry\.tc_x_m = 1e\+300 is invalid: must be in \[-1, 1\]"),
     ("tc_limits_rad", (1.0, -1.0), r"RobotGeometry\.tc_limits_rad = \(1\.0, -1\.0\) .* low < high"),
     ("initial_pose_rad", ((0.0, 0.0, 0.0),) * 3, r"RobotGeometry\.initial_pose_rad = .*\(fore FTi: 0\.0000 rad"),
 ])

@@ -60,32 +60,39 @@ def event_phases(lift: list[np.ndarray], reference: int = 5) -> tuple[np.ndarray
     periods : array, shape (K,), s
     starts : array, shape (K,), s (the reference lift-offs)
     """
-    ref = lift[reference]
+    ref = np.asarray(lift[reference], float)
+    lifts = [np.sort(np.asarray(lo, float)) for lo in lift]
     k = max(len(ref) - 1, 0)
-    first = np.full((k, len(lift)), np.nan)
-    for c in range(k):
-        t0, t1 = ref[c], ref[c + 1]
-        for i, lo in enumerate(lift):
-            inside = lo[(lo >= t0) & (lo < t1)]
-            if len(inside):
-                first[c, i] = (inside[0] - t0) / (t1 - t0)
+    t0, t1 = ref[:-1], ref[1:]  # (k,) each reference cycle's window
+    first = np.full((k, len(lifts)), np.nan)
+    for i, lo in enumerate(lifts):  # the first lift-off in [t0, t1): a searchsorted per leg, not a loop per cycle
+        if k and len(lo):
+            j = np.minimum(np.searchsorted(lo, t0, side="left"), len(lo) - 1)
+            inside = (lo[j] >= t0) & (lo[j] < t1)
+            first[inside, i] = (lo[j[inside]] - t0[inside]) / (t1[inside] - t0[inside])
     if k == 0:
         return first, np.diff(ref), ref[:-1]
     mean = np.full(first.shape[1], np.nan)  # a leg that never lifts off keeps NaN
     have = np.isfinite(first).any(axis=0)
     mean[have] = np.angle(np.nanmean(np.exp(2j * np.pi * first[:, have]), axis=0)) / (2 * np.pi)
     phases = np.full_like(first, np.nan)
-    for c in range(k):
-        t0, t1 = ref[c], ref[c + 1]
-        period = t1 - t0
-        for i, lo in enumerate(lift):
-            cand = lo[(lo >= t0 - period / 2) & (lo < t1 + period / 2)]
-            if not len(cand) or not np.isfinite(mean[i]):
-                continue
-            ph = np.mod((cand - t0) / period, 1.0)
-            d = np.abs(np.mod(ph - mean[i] + 0.5, 1.0) - 0.5)
-            if d.min() < 0.5:
-                phases[c, i] = ph[np.argmin(d)]
+    period = t1 - t0
+    rows = np.arange(k)
+    for i, lo in enumerate(lifts):
+        if not len(lo) or not np.isfinite(mean[i]):
+            continue
+        # the candidates within half a cycle of each window: lo[a:b] (lo is sorted), padded to the most
+        a = np.searchsorted(lo, t0 - period / 2, side="left")
+        b = np.searchsorted(lo, t1 + period / 2, side="left")
+        width = int((b - a).max())
+        if width <= 0:
+            continue
+        idx = a[:, None] + np.arange(width)[None, :]
+        ph = np.mod((lo[np.minimum(idx, len(lo) - 1)] - t0[:, None]) / period[:, None], 1.0)
+        d = np.where(idx < b[:, None], np.abs(np.mod(ph - mean[i] + 0.5, 1.0) - 0.5), np.inf)
+        best = np.argmin(d, axis=1)  # the first of equal distances, as in order of time
+        near = d[rows, best] < 0.5
+        phases[near, i] = ph[rows, best][near]
     phases[:, reference] = 0.0
     return phases, np.diff(ref), ref[:-1]
 

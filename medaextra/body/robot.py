@@ -154,9 +154,12 @@ class RobotGeometry:
         for name in ("coxa_m", "femur_m", "tibia_m"):
             check_tuple(owner, name, getattr(self, name), 3)
             check_all_positive(owner, name, getattr(self, name))
+            for v in getattr(self, name):
+                # scene-scale segments of 1.5-21 cm; a metre is already five times the longest
+                check_in_range(owner, name, v, 0.0, 1.0, low_open=True)
         check_tuple(owner, "tc_x_m", self.tc_x_m, 3)
         for v in self.tc_x_m:
-            check_finite(owner, "tc_x_m", v)
+            check_in_range(owner, "tc_x_m", v, -1.0, 1.0)  # TC joints 12-27 cm ahead of the body origin
         if not self.tc_x_m[0] > self.tc_x_m[1] > self.tc_x_m[2]:
             raise invalid(owner, "tc_x_m", self.tc_x_m, "strictly decreasing from fore to hind")
         for name in ("tc_half_width_m", "leg_diameter_m", "foot_diameter_m", "body_diameter_m"):

@@ -306,11 +306,17 @@ def winner_cells(at_s: float, preset: str = "coordinated") -> dict[str, Cell]:
 
 
 
-def predictions(models: dict, n_starts: int, seconds: float = 20.0, noise: float | None = None) -> dict:
+def predictions(models: dict, n_starts: int, seconds: float = 20.0, noise: float | None = None,
+                jobs: int | None = None) -> dict:
     """:func:`medaextra.analysis.phase_model.predict` of every model (key -> PhaseModel), with its own
-    phase noise or ``noise``."""
-    return {key: predict(m if noise is None else replace(m, noise=noise), n_starts=n_starts, seconds=seconds)
-            for key, m in models.items()}
+    phase noise or ``noise``, on ``jobs`` worker processes (default: the cores; the same results)."""
+    items = [(m if noise is None else replace(m, noise=noise), n_starts, seconds) for m in models.values()]
+    return dict(zip(models, run_parallel(_predict, items, jobs=jobs)))
+
+
+def _predict(item: tuple) -> Prediction:
+    model, n_starts, seconds = item
+    return predict(model, n_starts=n_starts, seconds=seconds)
 
 
 def model_table(predicted: dict, bodies: dict) -> pd.DataFrame:
@@ -334,11 +340,17 @@ def largest_distance(table: pd.DataFrame) -> float | None:
     return max(d) if d else None
 
 
-def fitted_models(names, mis, seconds: float, seed: int = 1) -> dict:
+def fitted_models(names, mis, seconds: float, seed: int = 1, jobs: int | None = None) -> dict:
     """:func:`fitted_model` of each mechanism in ``names`` at each MI of ``mis``, keyed ``(name, mi)``, each
-    fitted to one walk of ``seconds`` s of ``seed``."""
-    return {(name, mi): fitted_model(mechanism_cell(name, mi=mi, seconds=seconds), seed=seed) for name in names
-            for mi in mis}
+    fitted to one walk of ``seconds`` s of ``seed`` (the walks on ``jobs`` worker processes)."""
+    keys = [(name, mi) for name in names for mi in mis]
+    cells = [(mechanism_cell(name, mi=mi, seconds=seconds), seed) for name, mi in keys]
+    return dict(zip(keys, run_parallel(_fitted, cells, jobs=jobs)))
+
+
+def _fitted(item: tuple) -> PhaseModel:
+    cell, seed = item
+    return fitted_model(cell, seed=seed)
 
 
 def winner_table(reference: SelforgResult, perturbed: dict) -> pd.DataFrame:

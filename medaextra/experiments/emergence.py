@@ -16,13 +16,15 @@ import pandas as pd
 from medaextra.analysis.gait import CLASS_DISTANCE_MAX, TEMPLATES, mirror_phases, phase_distance
 from medaextra.body.trajectories import straight_line_trajectories
 from medaextra.control.controller import ADAPTIVE
+from medaextra.control.learning import BudgetParams
 from medaextra.control.presets import EMERGENT_ALPHA, EMERGENT_NEIGHBOUR_RATIO, neighbour_gain_for, preset
 from medaextra.experiments.results import CLEAN_TARGET, SelforgResult
 from medaextra.experiments.selforg import Cell
 from medaextra.experiments.walk import open_loop_walk, sim_for
+from medaextra.legs import LEGS
 from medaextra.validation import check_in_range, invalid
 
-SECONDS: float = 30.0  # chapter 10: simulated time per seed (27 s, about 60 cycles at MI 0.1, after the onset)
+SECONDS: float = 20.0  # chapter 10: simulated time per seed (17 s, about 38 cycles at MI 0.1, after the onset)
 ONSET_S: float = 3.0  # feedback starts (ControllerParams.learning_start_s)
 SCAN_ALPHAS: tuple[float, ...] = (0.015, 0.03, 0.06)  # own-load gain: half, once and twice chapter 9's alpha
 SCAN_RATIOS: tuple[float, ...] = (0.0, 1.0 / 3.0, 1.0)  # neighbour gain over own-load gain, g / alpha
@@ -194,6 +196,18 @@ def mi_table(coupled: dict, control: dict) -> pd.DataFrame:
     return pd.DataFrame(rows).T
 
 
+def settle_text(settled: dict, budget: BudgetParams, tolerance: float = 0.02) -> str:
+    """Whether each adaptive run (``{mi: (final alpha, mean error)}``) ends within ``tolerance`` of the
+    error ``budget`` or at a bound of the gain, as a sentence for the prose, naming the MIs where not."""
+    away = {mi: e for mi, (a, e) in settled.items()
+            if abs(e - budget.budget) >= tolerance and min(abs(a - budget.floor), abs(a - budget.ceiling)) >= 1e-3}
+    if not away:
+        return f"Each ends within {tolerance:g} of the budget line, or at a bound of the gain where the curve never reaches it."
+    return (f"Each ends within {tolerance:g} of the budget line or at a bound of the gain, except at "
+            + ", ".join(f"MI {mi:g}, whose error is still {e - budget.budget:+.3f} from the budget when the run ends"
+                        for mi, e in away.items()) + ".")
+
+
 def adaptive_row(result: SelforgResult) -> dict:
     """One row of the adaptive-gain table: the criterion, the class and its share, the final alpha, motion."""
     c, f = class_share(result)
@@ -214,6 +228,20 @@ ANTIPHASE_PAIRS: tuple = ((0, 3), (1, 4), (2, 5), (4, 5), (1, 2))
 def antiphase_errors(pattern: np.ndarray | None) -> list[float] | None:
     """How far (cycles) each pair of :data:`ANTIPHASE_PAIRS` is from antiphase in a shared pattern."""
     return None if pattern is None else [abs(np.mod(pattern[i] - pattern[j], 1.0) - 0.5) for i, j in ANTIPHASE_PAIRS]
+
+
+def antiphase_text(pattern: np.ndarray | None, tolerance: float = CLASS_DISTANCE_MAX) -> str:
+    """Which pairs of :data:`ANTIPHASE_PAIRS` a shared ``pattern`` keeps within ``tolerance`` (cycles) of
+    antiphase and which it does not (with their distance), as a sentence for the prose."""
+    errors = antiphase_errors(pattern)
+    if errors is None:
+        return "no pattern is shared"
+    names = [f"{LEGS[i]}–{LEGS[j]}" for i, j in ANTIPHASE_PAIRS]
+    near = [n for n, e in zip(names, errors) if e <= tolerance]
+    far = [f"{n} ({e:.2f} cycle)" for n, e in zip(names, errors) if e > tolerance]
+    parts = ([f"{', '.join(near)} {'is' if len(near) == 1 else 'are'} within {tolerance:g} cycle of antiphase"]
+             if near else []) + ([f"{', '.join(far)} {'is' if len(far) == 1 else 'are'} not"] if far else [])
+    return " and ".join(parts) if near else f"no pair is within {tolerance:g} cycle of antiphase: " + ", ".join(far)
 
 
 def robustness_table(reference: SelforgResult, cells: dict, pattern: np.ndarray | None) -> pd.DataFrame:
