@@ -185,6 +185,22 @@ def fake_runs(monkeypatch):
     return calls
 
 
+def test_run_cells_is_run_seeds_cell_by_cell_with_one_pool_and_one_run_per_experiment(fake_runs, tmp_path):
+    a, b = S.Cell(seconds=6.0), S.Cell(seconds=6.0, alpha=0.02)
+    named = S.Cell(seconds=6.0, alpha=a.resolved_alpha)  # a's experiment under another name
+    S.run_seeds(b, [2], cache_dir=tmp_path)
+    assert fake_runs == [2]
+    ra, rb, rn = S.run_cells([a, b, named], [1, 2], cache_dir=tmp_path)
+    assert fake_runs == [2, 1, 2, 1]  # b's seed 2 from the cache, a and its twin run once
+    assert (ra.params, rb.params, rn.params) == (a, b, named) and ra.seeds == rn.seeds
+    assert [s.seed for s in rb.seeds] == [1, 2]
+    again = [S.run_seeds(c, [1, 2], cache_dir=tmp_path) for c in (a, b, named)]
+    assert fake_runs == [2, 1, 2, 1] and [r.seeds for r in again] == [ra.seeds, rb.seeds, rn.seeds]
+    assert S.run_cells([], [1]) == []
+    with pytest.raises(ValueError, match=r"run_cells\.cells\[1\] = .selforg. is invalid"):
+        S.run_cells([a, "selforg"], [1])
+
+
 def test_run_seeds_reuses_checks_and_recomputes(fake_runs, tmp_path, monkeypatch):
     p = S.Cell(seconds=6.0)
     first = S.run_seeds(p, [1, 2, 3], cache_dir=tmp_path)

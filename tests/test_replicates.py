@@ -24,6 +24,17 @@ def test_rows_per_seed_on_one_and_two_workers_and_from_the_cache(tmp_path):
     assert one.loc[1, "distance_m"] != one.loc[2, "distance_m"]  # two seeds, two walks
 
 
+def test_many_controllers_in_one_go_are_walk_seeds_of_each(tmp_path):
+    a, b = presets.preset("corrected", alpha=0.1), presets.preset("thesis", alpha=0.1)
+    first = R.walk_seeds(a, [1], seconds=4.0, jobs=1, cache_dir=tmp_path)
+    many = R.walk_seeds_many({"a": a, "b": b, "a again": a}, [1, 2], seconds=4.0, jobs=2, cache_dir=tmp_path)
+    assert list(many) == ["a", "b", "a again"] and many["a"].equals(many["a again"])
+    assert many["a"].loc[[1]].equals(first)
+    assert many["b"].equals(R.walk_seeds(b, [1, 2], seconds=4.0, jobs=1))
+    with pytest.raises(ValueError, match=r"walk_seeds_many.params\['b'\]"):
+        R.walk_seeds_many({"b": "thesis"}, [1], seconds=4.0)
+
+
 @pytest.mark.parametrize("seeds", [[], [-1], [1.5], "12", None])
 def test_bad_seeds_are_refused(seeds):
     with pytest.raises(ValueError, match="walk_seeds"):

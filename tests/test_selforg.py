@@ -1,5 +1,6 @@
 import json
 import re
+from dataclasses import replace
 
 import pytest
 
@@ -266,6 +267,18 @@ def test_a_cells_alpha_left_out_is_its_presets_own_and_one_key():
     # left out or named, the preset's own alpha is one experiment with one cache key
     assert S.canonical_params(S.Cell()) == S.canonical_params(S.Cell(alpha=SELFORG_ALPHA))
     assert S.canonical_params(S.Cell()) != S.canonical_params(S.Cell(alpha=ADAPTIVE))
+    # the key is what a seed depends on: a preset and its base preset with the same changes are one key;
+    # a change of either half, the length, a perturbation or the footfall reading is another
+    from medaextra.experiments.coordination import mechanism_cell
+
+    coordinated = S.Cell(preset="coordinated", seconds=15.0)
+    assert S.canonical_params(coordinated) == S.canonical_params(mechanism_cell("Cruse's rules", seconds=15.0))
+    others = [replace(coordinated, seconds=16.0), replace(coordinated, terrain="slope"),
+              replace(coordinated, sim_overrides=(("foot_friction", 1.0),)), replace(coordinated, mi=0.05),
+              replace(coordinated, perturbation=(("knock", "LF", 7.0),)),
+              replace(coordinated, footfalls=replace(coordinated.footfalls, min_swing_s=0.08))]
+    keys = [json.dumps(S.canonical_params(c), sort_keys=True) for c in [coordinated, *others]]
+    assert len(set(keys)) == len(keys)
     with pytest.raises(ValueError, match=r"Cell\.alpha"):
         S.Cell(alpha="sometimes")
 

@@ -76,3 +76,19 @@ def test_best_by_breaks_ties_with_the_next_measure_and_the_runner_binds_seeds():
     r = run(alpha=0.0)
     assert [s.seed for s in r.seeds] == [1] and r.params.seconds == 6.0 and r.params.alpha == 0.0
     assert run(selforg.Cell(preset="emergent"), seconds=7.0).params.seconds == 7.0
+
+
+def test_runner_many_runs_the_cells_as_calling_it_would(monkeypatch):
+    calls = []
+
+    def fake(params, seed):
+        calls.append((params.alpha, params.seconds, seed))
+        return SeedResult.from_json(seed_record(seed, GOOD))
+
+    monkeypatch.setattr(selforg, "run_seed", fake)
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "1")
+    monkeypatch.delenv("MEDAEXTRA_DASK", raising=False)
+    run = study.Runner((1, 2), 6.0)
+    many = run.many({"zero": selforg.Cell(alpha=0.0), "low": selforg.Cell(alpha=0.01, seconds=30.0)})
+    assert list(many) == ["zero", "low"] and calls == [(0.0, 6.0, 1), (0.0, 6.0, 2), (0.01, 6.0, 1), (0.01, 6.0, 2)]
+    assert many["low"].params == run.spec(selforg.Cell(alpha=0.01)) and many["low"].seeds == run(alpha=0.01).seeds

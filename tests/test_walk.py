@@ -66,3 +66,18 @@ def test_a_load_pulse_reaches_the_controller_but_not_the_body():
     assert np.all(read[k:k + int(round(PULSE_S / 0.01))] > 0)  # five ticks of pulse
     with pytest.raises(ValueError, match="Perturbation.newtons"):
         Perturbation("pulse", "LM", 3.0, newtons=float("nan"))
+
+
+def test_walks_on_two_workers_are_the_walks_one_by_one():
+    from medaextra.control import presets
+
+    params = {("thesis", "0.1"): presets.preset("thesis", alpha=0.1), "corrected": presets.preset("corrected")}
+    both = walk.walks(params, jobs=2, seconds=1.5, seed=3)
+    assert list(both) == list(params) and [t.label for t in both.values()] == ["thesis, 0.1", "corrected"]
+    for key, p in params.items():
+        alone = walk.walk(p, seconds=1.5, seed=3)
+        assert np.array_equal(both[key].q, alone.q) and np.array_equal(both[key]["cpg"], alone["cpg"])
+    with pytest.raises(ValueError, match="walks.label"):
+        walk.walks(params, seconds=1.5, label="x")
+    with pytest.raises(ValueError, match=r"walks.params\['x'\]"):
+        walk.walks({"x": "thesis"}, seconds=1.5)

@@ -1,7 +1,8 @@
 """Where an experiment's seeds run: from the cache, on worker processes, or on a Dask cluster.
 
 :func:`cached_seeds` is the per-seed loop of :func:`medaextra.experiments.selforg.run_seeds` and
-:func:`medaextra.experiments.replicates.walk_seeds`: each seed's record from a
+:func:`medaextra.experiments.replicates.walk_seeds` (:func:`cached_groups` that of several cells at once,
+:func:`medaextra.experiments.selforg.run_cells`): each seed's record from a
 :class:`medaextra.cache.ResultCache` when it holds one, the others computed by :func:`compute` and
 stored. :func:`compute` maps a function over the seeds on this machine's worker processes
 (:func:`medaextra.workers.run_parallel`, ``jobs`` of them) or, with a scheduler (``scheduler=`` or else
@@ -21,7 +22,7 @@ import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
-from medaextra.cache import CacheWarning, ResultCache
+from medaextra.cache import CacheWarning, ResultCache, canonical
 from medaextra.settings import DASK_ENV, dask_scheduler
 from medaextra.validation import check_finite, invalid
 from medaextra.workers import capped_jobs, run_parallel
@@ -39,19 +40,36 @@ def cached_seeds(seeds: list[int], compute_seeds: Callable[[list[int]], list], c
     :class:`~medaextra.cache.CacheWarning`. A cache that cannot be written is an error before any seed
     is computed.
     """
-    found = ({s: cache.get(namespace, {**key, "seed": s}, validate=validate(s) if validate else None)
-              for s in seeds} if cache else {})
-    todo = [s for s in seeds if found.get(s) is None]
+    return cached_groups([(key, seeds)], lambda todo: compute_seeds([s for _, s in todo]), cache, namespace,
+                         validate)[0]
+
+
+def cached_groups(groups: list[tuple[dict, list[int]]], compute_items: Callable[[list[tuple[int, int]]], list],
+                  cache: ResultCache | None, namespace: str, validate: Callable | None = None) -> list[list]:
+    """:func:`cached_seeds` of several keys at once: ``groups`` is a list of ``(key, seeds)``; every record
+    the cache does not hold is computed in one call ``compute_items(todo)``, ``todo`` a list of
+    ``(group index, seed)`` (so that a pool of workers stays busy from the first group to the last instead
+    of waiting for each group's slowest seed). Returns each group's records in the order of its seeds."""
+    names = [canonical(key) for key, _ in groups]  # two groups of one key share their seeds' records
+    found = {(names[g], s): cache.get(namespace, {**key, "seed": s}, validate=validate(s) if validate else None)
+             for g, (key, seeds) in enumerate(groups) for s in seeds} if cache else {}
+    first = {}  # each missing (key, seed) once, with the first group that asks for it
+    for g, (_, seeds) in enumerate(groups):
+        for s in seeds:
+            if found.get((names[g], s)) is None:
+                first.setdefault((names[g], s), (g, s))
+    todo = list(first.values())
     if cache and todo:
         cache.check_writable()  # before the work: a cache that cannot keep the results is an error now
-    fresh = dict(zip(todo, compute_seeds(todo))) if todo else {}
-    for s, (fingerprint, record) in fresh.items():
+    fresh = dict(zip(first, compute_items(todo))) if todo else {}
+    for (name, s), (fingerprint, record) in fresh.items():
         if cache and fingerprint == cache.fingerprint:
-            cache.put(namespace, {**key, "seed": s}, record)
+            cache.put(namespace, {**groups[first[(name, s)][0]][0], "seed": s}, record)
         elif cache:
             warnings.warn(f"seed {s} ran on other code than this process (the package changed during the run, or "
                           "a Dask worker runs another version): its result is not cached", CacheWarning, stacklevel=3)
-    return [found[s] if found.get(s) is not None else fresh[s][1] for s in seeds]
+    return [[found[(names[g], s)] if found.get((names[g], s)) is not None else fresh[(names[g], s)][1] for s in seeds]
+            for g, (_, seeds) in enumerate(groups)]
 
 
 def compute(fn: Callable, seeds: list[int], jobs: int | None = None, scheduler: str | None = None,

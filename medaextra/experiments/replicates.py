@@ -21,7 +21,7 @@ from medaextra.analysis.gait import cpg_cycles, phase_coherence
 from medaextra.cache import ResultCache, StaleCodeError, closure_fingerprint, json_ready
 from medaextra.control.controller import ControllerParams
 from medaextra.control.cpg import period
-from medaextra.experiments.cluster import cached_seeds, compute
+from medaextra.experiments.cluster import cached_groups, compute
 from medaextra.experiments.walk import walk
 from medaextra.legs import LEGS
 from medaextra.sim.trace import Trace, touchdowns
@@ -82,8 +82,10 @@ def seed_row(trace: Trace, params: ControllerParams) -> dict:
     return {k: (None if isinstance(v, float) and not np.isfinite(v) else v) for k, v in row.items()}
 
 
-def _one(params: ControllerParams, seconds: float, seed: int) -> tuple[str | None, dict]:
-    """:func:`seed_row` of one walk, as JSON data, with the code fingerprint of the process that ran it."""
+def _one(seconds: float, item: tuple) -> tuple[str | None, dict]:
+    """:func:`seed_row` of one walk (``item``: the controller and the seed), as JSON data, with the code
+    fingerprint of the process that ran it."""
+    params, seed = item
     try:
         fingerprint = closure_fingerprint([__name__])  # the code seed_row runs, as this process has it
     except StaleCodeError:
@@ -110,10 +112,30 @@ def walk_seeds(params: ControllerParams, seeds, seconds: float, jobs: int | None
         Keep and reuse per-seed rows there.
     """
     check_instance("walk_seeds", "params", params, ControllerParams)
-    seeds = check_seeds("walk_seeds", seeds, MAX_SEEDS)
+    return _walk_seeds([params], seeds, seconds, jobs, scheduler, cache_dir, timeout_s, "walk_seeds")[0]
+
+
+def walk_seeds_many(params: dict, seeds, seconds: float, jobs: int | None = None, scheduler: str | None = None,
+                    cache_dir: Path | str | None = None, timeout_s: float = 10.0) -> dict:
+    """:func:`walk_seeds` of each controller of ``params`` (key -> ControllerParams) on the same seeds, in
+    one go: every walk not in the cache is one task of one pool, so the workers stay busy from the first
+    controller to the last. Returns key -> the frame :func:`walk_seeds` returns."""
+    for key, p in params.items():
+        check_instance("walk_seeds_many", f"params[{key!r}]", p, ControllerParams)
+    frames = _walk_seeds(list(params.values()), seeds, seconds, jobs, scheduler, cache_dir, timeout_s, "walk_seeds_many")
+    return dict(zip(params, frames))
+
+
+def _walk_seeds(params: list, seeds, seconds: float, jobs, scheduler, cache_dir, timeout_s, owner: str) -> list:
+    seeds = check_seeds(owner, seeds, MAX_SEEDS)
     cache = ResultCache(cache_dir, fingerprint=closure_fingerprint([__name__])) if cache_dir is not None else None
-    fn = partial(_one, params, float(seconds))
-    out = cached_seeds(seeds, lambda todo: compute(fn, todo, jobs, scheduler, timeout_s, owner="walk_seeds"),
-                       cache, CACHE_NAMESPACE, {"params": json_ready(asdict(params)), "seconds": float(seconds)})
-    frame = pd.DataFrame.from_dict(dict(zip(seeds, out)), orient="index").rename_axis("seed")
+    fn = partial(_one, float(seconds))
+    groups = [({"params": json_ready(asdict(p)), "seconds": float(seconds)}, seeds) for p in params]
+    out = cached_groups(groups, lambda todo: compute(fn, [(params[g], s) for g, s in todo], jobs, scheduler,
+                                                     timeout_s, owner=owner), cache, CACHE_NAMESPACE)
+    return [_frame(seeds, rows) for rows in out]
+
+
+def _frame(seeds: list, rows: list) -> pd.DataFrame:
+    frame = pd.DataFrame.from_dict(dict(zip(seeds, rows)), orient="index").rename_axis("seed")
     return frame.apply(lambda col: col.astype(bool) if col.name == "fell" else pd.to_numeric(col, errors="coerce"))

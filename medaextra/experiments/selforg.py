@@ -40,7 +40,7 @@ from medaextra.control.presets import PRESETS, preset, sim_changes, with_overrid
 from medaextra.control.cpg import MIN_OSCILLATING_MI
 from medaextra.control.networks import network_for
 from medaextra.control.premotor import PremotorNetwork
-from medaextra.experiments.cluster import cached_seeds, compute
+from medaextra.experiments.cluster import cached_groups, compute
 from medaextra.experiments.results import SeedResult, SelforgResult
 from medaextra.experiments.walk import Perturbation, summary, walk
 from medaextra.sim.physics import SimParams
@@ -65,7 +65,8 @@ from medaextra.validation import (
 class Cell:
     """One experiment, the only way the book names one: a preset, what is changed on either half (the
     controller and the simulator), how long each seed walks and how its footfalls are read. Run it on
-    seeds with :func:`run_seeds`; its parameters (with the preset's own alpha filled in) are the cache key.
+    seeds with :func:`run_seeds`; what a seed depends on (the resolved controller and simulator parameters,
+    the length, perturbations, footfall settings: :func:`canonical_params`) is the cache key.
 
     Attributes
     ----------
@@ -335,22 +336,53 @@ def run_seeds(params: Cell, seeds, jobs: int | None = None, scheduler: str | Non
         How long to try to reach a Dask scheduler, s.
     """
     check_instance("run_seeds", "params", params, Cell)
-    seeds = check_seeds("run_seeds", seeds, MAX_SEEDS)
+    return _run_cells([params], seeds, jobs, scheduler, cache_dir, timeout_s, "run_seeds")[0]
+
+
+def run_cells(cells, seeds, jobs: int | None = None, scheduler: str | None = None,
+              cache_dir: Path | str | None = None, timeout_s: float = 10.0) -> list[SelforgResult]:
+    """:func:`run_seeds` of each of ``cells`` (a sequence of :class:`Cell`) on the same ``seeds``, in one
+    go: every seed not in the cache, of every cell, is one task of one pool, so the workers stay busy
+    from the first cell to the last (run one by one, each cell waits for its slowest seed). The results
+    are those of :func:`run_seeds`, cell by cell, in the order of ``cells``; cells that are one
+    experiment (one :func:`canonical_params`) run once."""
+    cells = list(cells)
+    for i, cell in enumerate(cells):
+        check_instance("run_cells", f"cells[{i}]", cell, Cell)
+    return _run_cells(cells, seeds, jobs, scheduler, cache_dir, timeout_s, "run_cells")
+
+
+def _run_cells(cells: list, seeds, jobs, scheduler, cache_dir, timeout_s, owner: str) -> list[SelforgResult]:
+    seeds = check_seeds(owner, seeds, MAX_SEEDS)
     cache = ResultCache(cache_dir, fingerprint=closure_fingerprint([__name__])) if cache_dir is not None else None
 
     def schema(seed):  # an entry is a result of this seed that fits SeedResult's schema, or absent
         return lambda record: SeedResult.from_json(record, seed=seed, complete=True)
 
-    fn = partial(_fingerprinted, params, fingerprinted=cache is not None)
-    out = cached_seeds(seeds, lambda todo: compute(fn, todo, jobs, scheduler, timeout_s, owner="run_seeds"),
-                       cache, CACHE_NAMESPACE, {"params": canonical_params(params)}, validate=schema)
-    return SelforgResult(params=params, seeds=[SeedResult.from_json(d, seed=s) for s, d in zip(seeds, out)])
+    fn = partial(_fingerprinted_item, fingerprinted=cache is not None)
+    groups = [({"params": canonical_params(cell)}, seeds) for cell in cells]
+    out = cached_groups(groups, lambda todo: compute(fn, [(cells[g], s) for g, s in todo], jobs, scheduler,
+                                                     timeout_s, owner=owner),
+                        cache, CACHE_NAMESPACE, validate=schema)
+    return [SelforgResult(params=cell, seeds=[SeedResult.from_json(d, seed=s) for s, d in zip(seeds, records)])
+            for cell, records in zip(cells, out)]
 
 
 def canonical_params(params: Cell) -> dict:
-    """The cell's parameters as JSON data (the cache key's inputs), alpha resolved: a cell that leaves
-    alpha to its preset and one that names the preset's own value are one experiment, one key."""
-    return json_ready({**asdict(params), "alpha": params.resolved_alpha})
+    """What a seed of the cell depends on, as JSON data (the cache key's inputs): the resolved controller
+    and simulator parameters, the walk's length, its perturbations and the footfall settings. Two cells
+    that name one experiment differently (a preset, or its base preset with the same changes; alpha left
+    to the preset or named) are one key, and run once."""
+    sim = params.sim_params()
+    return json_ready({"controller": asdict(params.controller_params()),
+                       "sim": {**asdict(sim), "terrain": {"kind": type(sim.terrain).__name__, **asdict(sim.terrain)}},
+                       "seconds": params.seconds, "perturbation": params.perturbation,
+                       "footfalls": asdict(params.footfalls)})
+
+
+def _fingerprinted_item(item: tuple, fingerprinted: bool = True) -> tuple[str | None, dict]:
+    """:func:`_fingerprinted` of one ``(cell, seed)`` task."""
+    return _fingerprinted(*item, fingerprinted=fingerprinted)
 
 
 def _fingerprinted(params: Cell, seed: int, fingerprinted: bool = True) -> tuple[str | None, dict]:

@@ -16,10 +16,11 @@ import pandas as pd
 from medaextra.analysis.footfalls import footfalls, unloading_runs
 from medaextra.control.networks import network_for
 from medaextra.experiments.results import SelforgResult
-from medaextra.experiments.selforg import Cell, commanded_stance, run_seeds
+from medaextra.experiments.selforg import Cell, commanded_stance, run_cells, run_seeds
 from medaextra.experiments.walk import walk
 from medaextra.legs import LEGS
 from medaextra.sim.trace import Trace
+from medaextra.validation import invalid
 
 EMERGENCE_SHARE: float = 0.8  # chapter 9: one gait class in at least 80 % of the seeds
 FAST_BL_S: float = 0.3  # chapter 9: a walk worth the name, body lengths per second
@@ -37,8 +38,27 @@ class Runner:
     base: Cell = Cell()
 
     def __call__(self, cell: Cell | None = None, **changes) -> SelforgResult:
-        spec = replace(cell if cell is not None else self.base, **{"seconds": self.seconds, **changes})
-        return run_seeds(spec, self.seeds, cache_dir=self.cache_dir)
+        return run_seeds(self.spec(cell, **changes), self.seeds, cache_dir=self.cache_dir)
+
+    def spec(self, cell: Cell | None = None, **changes) -> Cell:
+        """The cell as this runner runs it: ``cell`` (default ``base``) for ``seconds`` s, with ``changes``."""
+        return replace(cell if cell is not None else self.base, **{"seconds": self.seconds, **changes})
+
+    def many(self, cells: dict) -> dict:
+        """Several cells run as calling the runner would, all in one go
+        (:func:`~medaextra.experiments.selforg.run_cells`: the workers stay busy from the first cell to the
+        last); the same results as one by one.
+
+        ``cells`` maps a key to a :class:`Cell` (run as ``runner(cell)``), to a dict of changes (run as
+        ``runner(**changes)``, on ``base``) or to a result already run (kept as it is); returns key -> result.
+        """
+        for k, v in cells.items():
+            if not isinstance(v, (Cell, dict, SelforgResult)):
+                raise invalid("Runner.many", f"cells[{k!r}]", v, "a Cell, a dict of Cell changes or a result")
+        specs = {k: self.spec(**v) if isinstance(v, dict) else self.spec(v) for k, v in cells.items()
+                 if not isinstance(v, SelforgResult)}
+        results = dict(zip(specs, run_cells(list(specs.values()), self.seeds, cache_dir=self.cache_dir)))
+        return {k: results[k] if k in results else v for k, v in cells.items()}
 
 
 def locked_share(result: SelforgResult) -> float:

@@ -22,7 +22,9 @@ from medaextra.sim.render import Snapshots
 from medaextra.sim.rollout import Command, Hold, OpenLoopGait, Progress, run
 from medaextra.sim.trace import Trace
 from medaextra.sim.world import Simulator
-from medaextra.validation import MAX_SECONDS, check_choice, check_finite, check_in_range, check_int, replaced
+from medaextra.workers import run_parallel
+from medaextra.validation import (MAX_SECONDS, check_choice, check_finite, check_in_range, check_instance, check_int,
+                                  invalid, replaced)
 
 def sim_for(preset: str, **changes) -> SimParams:
     """The simulator the preset ``preset`` is meant for (its dotted SimParams changes in
@@ -212,6 +214,25 @@ def walk(params: ControllerParams, seconds: float = 60.0, seed: int = 0, sim: Si
         if progress:
             every.append(Progress(n, label or "walk"))
         return run(simulator, policy, n, hooks=every, start=first, label=label)
+
+
+def walks(params: dict, jobs: int | None = None, **walk_kwargs) -> dict:
+    """:func:`walk` of each controller of ``params`` (key -> ControllerParams) with the same ``walk_kwargs``
+    (``seconds``, ``seed``, ``sim``, ``snapshots_at``, ...), on ``jobs`` worker processes (default: the
+    cores; the same traces as one by one). Each walk's label is its key (a tuple's parts joined by ", ").
+    Returns key -> Trace."""
+    for key, p in params.items():
+        check_instance("walks", f"params[{key!r}]", p, ControllerParams)
+    if "label" in walk_kwargs:
+        raise invalid("walks", "label", walk_kwargs["label"], "left out (each walk is labelled by its key)")
+    items = [(p, {**walk_kwargs, "label": ", ".join(map(str, key)) if isinstance(key, tuple) else str(key)})
+             for key, p in params.items()]
+    return dict(zip(params, run_parallel(_walk_item, items, jobs=jobs)))
+
+
+def _walk_item(item: tuple) -> Trace:
+    params, kwargs = item
+    return walk(params, **kwargs)
 
 
 def summary(trace: Trace) -> dict:
