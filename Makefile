@@ -56,12 +56,8 @@ venv: $(STAMP)
 # runs' seeds still come from .cache/book, keyed by the experiment's own modules). Results are never
 # stale. Without a cache every notebook runs. --all re-reads every page, so that a removed notebook is
 # executed again and a changed _config.yml reaches every page (the others still come from the cache).
-# `medaextra book-execute` then executes the notebooks the cache has no outputs of, two at a time (the longest
-# first), into that cache, as the build would execute them one after the other; one that fails is left to the
-# build, which executes it again and reports it.
 book: venv $(MATHJAX)
 	$(PY) -m medaextra book-cache
-	MEDAEXTRA_CACHE_DIR=$(BOOK_CACHE) $(PY) -m medaextra book-execute
 	MEDAEXTRA_CACHE_DIR=$(BOOK_CACHE) $(JB) build . --all --builder html -n -W --keep-going
 	@echo "book: $(CURDIR)/_build/html/index.html"
 

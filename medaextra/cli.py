@@ -1,7 +1,7 @@
 """Command-line interface: ``medaextra`` / ``python -m medaextra``.
 
 :func:`build_parser` defines the commands; each is a function of :mod:`medaextra.commands` (``book-cache``:
-of :mod:`medaextra.bookcache`, ``book-execute``: of :mod:`medaextra.bookrun`) that takes the parsed arguments and returns an exit code.
+of :mod:`medaextra.bookcache`) that takes the parsed arguments and returns an exit code.
 Bad input is refused before any work is done: options are parsed by typed, bounded parsers
 (argparse then prints the usage and one error line naming the option), output paths are checked
 before a simulation starts (:func:`medaextra.paths.check_output`; an existing file is replaced only
@@ -79,15 +79,6 @@ def build_parser() -> argparse.ArgumentParser:
                         "beside --toc)")
     p.add_argument("--dry-run", action="store_true", help="only say what would be re-executed; change nothing")
     p.set_defaults(func=_book_cache)
-
-    p = sub.add_parser("book-execute", help="before a book build: execute the notebooks the Jupyter cache has no "
-                                            "outputs of, several at once, into that cache")
-    p.add_argument("--toc", default="_toc.yml", help="the book's table of contents (default _toc.yml)")
-    p.add_argument("--cache", default="_build/.jupyter_cache",
-                   help="the Jupyter cache (default _build/.jupyter_cache)")
-    p.add_argument("--jobs", type=_number(1, 64, integer=True), default=2,
-                   help="notebooks at a time (default 2, at most the cores; each runs its seeds on every core)")
-    p.set_defaults(func=_book_execute)
 
     p = sub.add_parser("traces", help="Kiel foot traces: summary of a recording, synthetic stand-in")
     tr_sub = p.add_subparsers(dest="traces_command", metavar="ACTION", required=True)
@@ -251,13 +242,6 @@ def build_parser() -> argparse.ArgumentParser:
 def _book_cache(args: argparse.Namespace) -> int:
     """``book-cache``: :func:`medaextra.bookcache.command`, imported when it runs (as the commands are)."""
     from medaextra.bookcache import command
-
-    return command(args)
-
-
-def _book_execute(args: argparse.Namespace) -> int:
-    """``book-execute``: :func:`medaextra.bookrun.command`, imported when it runs."""
-    from medaextra.bookrun import command
 
     return command(args)
 

@@ -132,3 +132,34 @@ def test_targets_are_data_and_the_table_says_the_distance():
     assert m["clean footfalls: worst leg's share of one-swing cycles"] is None
     assert m["robust: worst share keeping the pattern"] == pytest.approx(0.4)  # the knock has its own target
     assert m["duty factor falls with MI (1 = yes)"] == 1.0 and m["middle leg disabled: median cycles to relock"] is None
+
+
+def test_the_chapter_settings_robust_cells_and_walks_of_cells():
+    from medaextra.control.learning import BudgetParams
+    from medaextra.control.presets import preset
+    from medaextra.experiments.walk import walk
+
+    p, b = preset("emergent"), BudgetParams()
+    g = E.preset_glue(p, b)
+    assert g["alpha"] == (p.alpha, "g") and g["w_a"] == (p.feedback.anterior_weight, "g") and g["budget"] == (b.budget, "g")
+    assert g["class_max"][0] == gait.CLASS_DISTANCE_MAX and g["ratio"][0] == EMERGENT_NEIGHBOUR_RATIO
+    cells = E.robust_cells(0.015, 1 / 3, at_s=10.0)
+    assert len(cells) == 7 and all(c.controller_params() == E.cell(alpha=0.015, ratio=1 / 3).controller_params()
+                                   for c in cells.values())
+    assert cells["knock LF half a cycle"].perturbation == (("knock", "LF", 10.0),)
+    assert cells["friction 1.0"].sim_params().foot_friction == 1.0 and cells["5° slope"].terrain == "slope"
+    two = {"control": E.cell(alpha=0.0, seconds=6.0), "coupled": E.cell(seconds=6.0)}
+    traces = E.cell_walks(two, seconds=1.5, seed=2, jobs=2)
+    for name, c in two.items():
+        alone = walk(c.controller_params(), seconds=1.5, seed=2, sim=c.sim_params())
+        assert np.array_equal(traces[name].q, alone.q)
+
+
+def test_the_neighbour_term_sentences():
+    hi, lo = result(9, speed=0.4), result(1, speed=0.2)
+    scan = {(a, r): (hi if r == 1 / 3 else lo) for a in E.SCAN_ALPHAS for r in E.SCAN_RATIOS}
+    assert E.no_neighbour_text(scan, 0.9, 10) == "scores at most 0.10, lower by more than chance"
+    assert E.no_neighbour_text(scan, 0.2, 10).startswith("scores at most 0.10, lower, though not by more than chance")
+    assert E.no_neighbour_text(scan, 0.05, 10) == "scores as high (0.10)"
+    assert E.strong_neighbour_worse(scan, hi) == [True] * len(E.SCAN_ALPHAS)  # g/alpha = 1 walks slower here
+    assert E.strong_neighbour_worse(scan, lo) == [False] * len(E.SCAN_ALPHAS)

@@ -14,15 +14,17 @@ import numpy as np
 import pandas as pd
 
 from medaextra.analysis.gait import CLASS_DISTANCE_MAX, TEMPLATES, mirror_phases, phase_distance
+from medaextra.analysis.stats import shares_separated
 from medaextra.body.trajectories import straight_line_trajectories
 from medaextra.control.controller import ADAPTIVE
 from medaextra.control.learning import BudgetParams
 from medaextra.control.presets import EMERGENT_ALPHA, EMERGENT_NEIGHBOUR_RATIO, neighbour_gain_for, preset
 from medaextra.experiments.results import CLEAN_TARGET, SelforgResult
 from medaextra.experiments.selforg import Cell
-from medaextra.experiments.walk import open_loop_walk, sim_for
+from medaextra.experiments.walk import open_loop_walk, sim_for, walk
 from medaextra.legs import LEGS
 from medaextra.validation import check_in_range, invalid
+from medaextra.workers import run_parallel
 
 SECONDS: float = 20.0  # chapter 10: simulated time per seed (17 s, about 38 cycles at MI 0.1, after the onset)
 ONSET_S: float = 3.0  # feedback starts (ControllerParams.learning_start_s)
@@ -58,6 +60,60 @@ def cell(alpha: float | str = EMERGENT_ALPHA, ratio: float = EMERGENT_NEIGHBOUR_
     gain = () if alpha == 0 else (("feedback.neighbour_gain",
                                    neighbour_gain_for(EMERGENT_ALPHA if alpha == ADAPTIVE else alpha, ratio)),)
     return Cell(preset="emergent", alpha=alpha, mi=mi, seconds=seconds, overrides=gain + tuple(overrides), **changes)
+
+
+def preset_glue(params, budget: BudgetParams) -> dict:
+    """The chapter's settings as :func:`medaextra.notebook.glue_all` items (name -> (value, format)): the
+    preset ``params``'s MI, swing, stance share, period, gains and neighbour weights, the ``budget`` gain's
+    settings and the class tolerance."""
+    f = params.feedback
+    return {"mi": (params.mi, "g"), "swing": (params.swing_s, "g"), "duty": (params.stance_duty, ".2f"),
+            "period": (params.period_s, ".2f"), "alpha": (params.alpha, "g"), "ratio": (EMERGENT_NEIGHBOUR_RATIO, ".2f"),
+            "g": (f.neighbour_gain, "g"), "w_a": (f.anterior_weight, "g"), "w_p": (f.posterior_weight, "g"),
+            "w_c": (f.contralateral_weight, "g"), "budget": (budget.budget, "g"), "b_rate": (budget.rate_per_s, "g"),
+            "b_memory": (budget.memory_s, "g"), "b_floor": (budget.floor, "g"), "b_ceiling": (budget.ceiling, "g"),
+            "class_max": (CLASS_DISTANCE_MAX, "g")}
+
+
+def robust_cells(alpha: float, ratio: float, at_s: float) -> dict[str, Cell]:
+    """The robustness cells at (``alpha``, ``ratio``): a knock of LF by half a cycle and RM disabled at
+    ``at_s``, friction 0.3 and 1.0, the insect's masses, the 5° slope and rough ground (blocks up to 1 cm)."""
+    here = {"alpha": alpha, "ratio": ratio}
+    return {"knock LF half a cycle": cell(**here, perturbation=(("knock", "LF", at_s),)),
+            "RM disabled": cell(**here, perturbation=(("disable", "RM", at_s),)),
+            "friction 0.3": cell(**here, sim_overrides=(("foot_friction", 0.3),)),
+            "friction 1.0": cell(**here, sim_overrides=(("foot_friction", 1.0),)),
+            "insect masses": cell(**here, masses="insect"), "5° slope": cell(**here, terrain="slope"),
+            "rough ground (blocks up to 1 cm)": cell(**here, terrain="rough")}
+
+
+def cell_walks(cells: dict, seconds: float, seed: int, jobs: int | None = None) -> dict:
+    """One walk of each :class:`Cell` of ``cells`` (name -> cell; its controller and simulator, ``seconds``
+    s, ``seed``), on ``jobs`` worker processes (default: the cores; the walks one by one give the same
+    traces); name -> Trace."""
+    return dict(zip(cells, run_parallel(_cell_walk, [(c, seconds, seed) for c in cells.values()], jobs=jobs)))
+
+
+def _cell_walk(item: tuple):
+    c, seconds, seed = item
+    return walk(c.controller_params(), seconds=seconds, seed=seed, sim=c.sim_params())
+
+
+def no_neighbour_text(scan: dict, here_score: float, n_seeds: int) -> str:
+    """How the scan's best cell without a neighbour term (g = 0) scores against the operating point's
+    ``here_score`` (shares of ``n_seeds`` seeds): lower by more than chance, lower within chance, or as high."""
+    g0 = max(score(scan[(a, 0.0)]) for a in SCAN_ALPHAS)
+    if shares_separated(g0, n_seeds, here_score, n_seeds):
+        return f"scores at most {g0:.2f}, lower by more than chance"
+    if g0 < here_score:
+        return f"scores at most {g0:.2f}, lower, though not by more than chance over {n_seeds} seeds"
+    return f"scores as high ({g0:.2f})"
+
+
+def strong_neighbour_worse(scan: dict, here: SelforgResult) -> list[bool]:
+    """For each own-load gain of the scan: does its cell with g/alpha = 1 walk slower or turn more than ``here``?"""
+    return [(scan[(a, 1.0)].aggregate["mean_speed_bl_s"] < here.aggregate["mean_speed_bl_s"]
+             or scan[(a, 1.0)].mean_heading_deg() > here.mean_heading_deg()) for a in SCAN_ALPHAS]
 
 
 def scan_cells(seconds: float = SECONDS, mi: float | None = None) -> dict[tuple[float, float], Cell]:
