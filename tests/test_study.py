@@ -92,3 +92,7 @@ def test_runner_many_runs_the_cells_as_calling_it_would(monkeypatch):
     many = run.many({"zero": selforg.Cell(alpha=0.0), "low": selforg.Cell(alpha=0.01, seconds=30.0)})
     assert list(many) == ["zero", "low"] and calls == [(0.0, 6.0, 1), (0.0, 6.0, 2), (0.01, 6.0, 1), (0.01, 6.0, 2)]
     assert many["low"].params == run.spec(selforg.Cell(alpha=0.01)) and many["low"].seeds == run(alpha=0.01).seeds
+    kept = run.many({"again": many["zero"], "changed": {"alpha": 0.02}})
+    assert kept["again"] is many["zero"] and kept["changed"].params.alpha == 0.02 and len(calls) == 8
+    with pytest.raises(ValueError, match=r"Runner\.many\.cells\['x'\] = 3 is invalid"):
+        run.many({"x": 3})
