@@ -9,7 +9,7 @@ results are the same whatever the number of workers: local worker processes
 or a Dask cluster (``scheduler="local"`` starts one; an address such as ``"tcp://host:8786"`` connects to
 a running one; ``MEDAEXTRA_DASK`` names one for every call that names none). Per-seed results are kept in a
 :class:`medaextra.cache.ResultCache` (``cache_dir``; the book uses :func:`medaextra.settings.default_cache_dir`), keyed
-by the parameters, the seed and the fingerprint of the code that computes a seed (this module and all it
+by what a seed depends on (:func:`canonical_params`), the seed and the fingerprint of the code that computes a seed (this module and all it
 imports, :func:`medaextra.cache.closure_fingerprint`) and of the data, so changed code is never answered
 from an old result, while an edit of a figure or a chapter recomputes no seed.
 """
