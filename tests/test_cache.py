@@ -201,6 +201,26 @@ def test_run_cells_is_run_seeds_cell_by_cell_with_one_pool_and_one_run_per_exper
         S.run_cells([a, "selforg"], [1])
 
 
+def test_run_cells_runs_the_longest_walks_first_and_returns_each_cell_its_own(monkeypatch, tmp_path):
+    order = []
+
+    def fake(params, seed):  # a record that says which cell and seed it is
+        order.append((params.seconds, seed))
+        return SeedResult.from_json(record(seed, distance_m=params.seconds))
+
+    monkeypatch.setattr(S, "run_seed", fake)
+    monkeypatch.setenv("MEDAEXTRA_JOBS", "1")
+    monkeypatch.delenv("MEDAEXTRA_DASK", raising=False)
+    cells = [S.Cell(seconds=6.0), S.Cell(seconds=9.0), S.Cell(seconds=6.0, alpha=0.02), S.Cell(seconds=12.0)]
+    S.run_seeds(cells[3], [2], cache_dir=tmp_path)
+    order.clear()
+    out = S.run_cells(cells, [1, 2], cache_dir=tmp_path)
+    assert order == [(12.0, 1), (9.0, 1), (9.0, 2), (6.0, 1), (6.0, 2), (6.0, 1), (6.0, 2)]  # ties keep their order
+    for cell, result in zip(cells, out):
+        assert result.params == cell and [s.seed for s in result.seeds] == [1, 2]
+        assert [s.distance_m for s in result.seeds] == [cell.seconds] * 2
+
+
 def test_run_seeds_reuses_checks_and_recomputes(fake_runs, tmp_path, monkeypatch):
     p = S.Cell(seconds=6.0)
     first = S.run_seeds(p, [1, 2, 3], cache_dir=tmp_path)

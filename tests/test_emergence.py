@@ -163,3 +163,16 @@ def test_the_neighbour_term_sentences():
     assert E.no_neighbour_text(scan, 0.05, 10) == "scores as high (0.10)"
     assert E.strong_neighbour_worse(scan, hi) == [True] * len(E.SCAN_ALPHAS)  # g/alpha = 1 walks slower here
     assert E.strong_neighbour_worse(scan, lo) == [False] * len(E.SCAN_ALPHAS)
+
+
+@pytest.mark.parametrize("fell, tilt, clear", [(False, 29.9, True), (False, 30.0, False), (True, 5.0, False)])
+def test_an_open_loop_walk_is_clear_of_falling_only_with_half_the_fall_tilt_to_spare(fell, tilt, clear):
+    from medaextra.sim.trace import FALL_TILT_DEG
+
+    assert FALL_TILT_DEG == 60.0
+    assert E.OpenLoop(speed_bl_s=0.5, cost_of_transport=1.0, fell=fell, max_tilt_deg=tilt).clear_of_falling is clear
+
+
+def test_the_open_loop_tripod_reports_its_largest_tilt():
+    ol = E.open_loop_tripod(seconds=2.0)
+    assert 0.0 < ol.max_tilt_deg < 90.0 and ol.clear_of_falling and ol.speed_bl_s > 0

@@ -45,11 +45,14 @@ def cached_seeds(seeds: list[int], compute_seeds: Callable[[list[int]], list], c
 
 
 def cached_groups(groups: list[tuple[dict, list[int]]], compute_items: Callable[[list[tuple[int, int]]], list],
-                  cache: ResultCache | None, namespace: str, validate: Callable | None = None) -> list[list]:
+                  cache: ResultCache | None, namespace: str, validate: Callable | None = None,
+                  cost: Callable[[int], float] | None = None) -> list[list]:
     """:func:`cached_seeds` of several keys at once: ``groups`` is a list of ``(key, seeds)``; every record
     the cache does not hold is computed in one call ``compute_items(todo)``, ``todo`` a list of
     ``(group index, seed)`` (so that a pool of workers stays busy from the first group to the last instead
-    of waiting for each group's slowest seed). Returns each group's records in the order of its seeds."""
+    of waiting for each group's slowest seed). ``cost(group index)`` (e.g. the walk's length) orders
+    ``todo`` longest first, so that no long task starts last while the other workers idle; the records do
+    not depend on the order. Returns each group's records in the order of its seeds."""
     names = [canonical(key) for key, _ in groups]  # two groups of one key share their seeds' records
     found = {(names[g], s): cache.get(namespace, {**key, "seed": s}, validate=validate(s) if validate else None)
              for g, (key, seeds) in enumerate(groups) for s in seeds} if cache else {}
@@ -58,10 +61,11 @@ def cached_groups(groups: list[tuple[dict, list[int]]], compute_items: Callable[
         for s in seeds:
             if found.get((names[g], s)) is None:
                 first.setdefault((names[g], s), (g, s))
-    todo = list(first.values())
+    names_todo = sorted(first, key=lambda name: -cost(first[name][0])) if cost else list(first)  # a stable sort
+    todo = [first[name] for name in names_todo]
     if cache and todo:
         cache.check_writable()  # before the work: a cache that cannot keep the results is an error now
-    fresh = dict(zip(first, compute_items(todo))) if todo else {}
+    fresh = dict(zip(names_todo, compute_items(todo))) if todo else {}
     for (name, s), (fingerprint, record) in fresh.items():
         if cache and fingerprint == cache.fingerprint:
             cache.put(namespace, {**groups[first[(name, s)][0]][0], "seed": s}, record)

@@ -23,6 +23,7 @@ from medaextra.experiments.results import CLEAN_TARGET, SelforgResult
 from medaextra.experiments.selforg import Cell
 from medaextra.experiments.walk import open_loop_walk, sim_for, walk
 from medaextra.legs import LEGS
+from medaextra.sim.trace import FALL_TILT_DEG
 from medaextra.validation import check_in_range, invalid
 from medaextra.workers import run_parallel
 
@@ -159,11 +160,19 @@ def class_share(result: SelforgResult) -> tuple[str | None, float]:
 
 @dataclass(frozen=True)
 class OpenLoop:
-    """The imposed open-loop tripod on the same robot: speed (BL/s), cost of transport, whether it fell."""
+    """The imposed open-loop tripod on the same robot: speed (BL/s), cost of transport, whether it fell, and
+    the body's largest roll or pitch (deg; a fall is a tilt past ``medaextra.sim.trace.FALL_TILT_DEG``)."""
 
     speed_bl_s: float
     cost_of_transport: float | None
     fell: bool
+    max_tilt_deg: float
+
+    @property
+    def clear_of_falling(self) -> bool:
+        """It did not fall, with a margin (one walk is one trajectory): its body tilted less than half as far as
+        a fall."""
+        return not self.fell and self.max_tilt_deg < FALL_TILT_DEG / 2
 
 
 def open_loop_tripod(seconds: float = SECONDS, mi: float | None = None) -> OpenLoop:
@@ -173,7 +182,8 @@ def open_loop_tripod(seconds: float = SECONDS, mi: float | None = None) -> OpenL
     trace = open_loop_walk(straight_line_trajectories(duty=p.stance_duty), period_s=p.period_s, seconds=seconds,
                            params=sim_for("emergent"))
     m = trace.metrics()
-    return OpenLoop(speed_bl_s=float(trace.speed_bl_s), cost_of_transport=m["cost_of_transport"], fell=bool(m["fell"]))
+    return OpenLoop(speed_bl_s=float(trace.speed_bl_s), cost_of_transport=m["cost_of_transport"], fell=bool(m["fell"]),
+                    max_tilt_deg=max(m["max_roll_deg"], m["max_pitch_deg"]))
 
 
 def target(name: str, measured: float | None, required: float, larger_is_better: bool = True) -> dict:

@@ -363,7 +363,7 @@ def _run_cells(cells: list, seeds, jobs, scheduler, cache_dir, timeout_s, owner:
     groups = [({"params": canonical_params(cell)}, seeds) for cell in cells]
     out = cached_groups(groups, lambda todo: compute(fn, [(cells[g], s) for g, s in todo], jobs, scheduler,
                                                      timeout_s, owner=owner),
-                        cache, CACHE_NAMESPACE, validate=schema)
+                        cache, CACHE_NAMESPACE, validate=schema, cost=lambda g: cells[g].seconds)
     return [SelforgResult(params=cell, seeds=[SeedResult.from_json(d, seed=s) for s, d in zip(seeds, records)])
             for cell, records in zip(cells, out)]
 
