@@ -87,7 +87,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="folder of Tracker1..6.txt (default: $MEDAEXTRA_KIEL_DIR or the synthetic stand-in)")
     q.add_argument("--json", action="store_true", help="print a JSON list, one object per right leg")
     q.set_defaults(func=commands.cmd_traces_summary)
-    q = tr_sub.add_parser("synthesize", help="regenerate the synthetic stand-in bit-identically")
+    q = tr_sub.add_parser("synthesize", help="regenerate the synthetic stand-in (bit-identical on one machine)")
     q.add_argument("--out", default=None,
                    help="write into this folder instead of data/kiel/synthetic (created if its parent exists; "
                         "manifest untouched)")

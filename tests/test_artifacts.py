@@ -5,7 +5,8 @@ products), whose kernels round differently on different CPUs. The closed form is
 solve (ridge 1e-6): its filter factors s / (s^2 + ridge) amplify a relative perturbation of the kernel
 matrix by at most s_max / (2 sqrt(ridge)) ~ 2.4e3 (s_max ~ 4.8), so rounding (2.2e-16) moves the weights
 by about 5e-13 of their scale; seen across two CPUs: 5.4e-13 (corrected) and 3.2e-13 (thesis, delta rule)
-of the largest weight. The tolerance below, 1e-9 of each network's largest weight, is over a thousand
+of the largest weight. The tolerance, 1e-9 of each network's largest weight
+(:data:`medaextra.control.networks.WEIGHT_TOLERANCE`, which chapter 5's check uses too), is over a thousand
 times that and still far below anything a walk resolves in the weights' own units (rad per kernel).
 """
 
@@ -16,7 +17,7 @@ from medaextra.control import premotor as PM
 from medaextra.experiments import artifacts
 from medaextra.paths import DATA_DIR
 
-WEIGHT_RTOL = 1e-9   # of the network's largest |weight|; see the module docstring
+WEIGHT_RTOL = N.WEIGHT_TOLERANCE  # of the network's largest |weight|; see the module docstring
 CENTRE_ATOL = 1e-12  # centres are O(1) CPG outputs from cos/sin of the limit cycle
 
 

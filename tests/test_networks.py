@@ -27,3 +27,24 @@ def test_output_jump_is_the_largest_step_of_one_output_in_degrees():
     assert networks.output_jump_deg(out) == pytest.approx(3.0)
     assert networks.output_jump_deg(out, after=0) == pytest.approx(90.0)
     assert networks.output_jump_deg(out, leg=1) == 0.0
+
+
+def test_same_weights_allows_rounding_of_the_scale_not_a_real_change():
+    from dataclasses import replace
+
+    net = networks.shipped_network("corrected")
+    scale = np.abs(net.weights).max()
+    small = np.unravel_index(np.argmin(np.abs(net.weights) + (net.weights == 0)), net.weights.shape)
+
+    def moved(index, by):
+        w = net.weights.copy()
+        w[index] += by
+        return replace(net, weights=w)
+
+    assert networks.same_weights(net, net)
+    # a weight near zero moved by far more than 1e-9 of itself, but by 1e-10 of the scale: rounding
+    assert abs(1e-10 * scale) > 1e-9 * abs(net.weights[small])
+    assert networks.same_weights(net, moved(small, 1e-10 * scale))
+    assert not networks.same_weights(net, moved((2, 7, 1), 1e-6 * scale))  # a retrained network
+    fewer = replace(net, centers=net.centers[:, :-1], weights=net.weights[:, :-1])
+    assert not networks.same_weights(net, fewer)

@@ -36,6 +36,24 @@ DERIVED: dict[str, str] = {
 }
 """Default networks per preset, in ``data/derived/``."""
 
+WEIGHT_TOLERANCE: float = 1e-9
+"""How far two trainings of one network may differ and still be the same network: a share of the larger
+network's largest |weight| (the book's choice). Both training methods go through BLAS/LAPACK, whose
+kernels round differently on different CPUs; the closed form's ridge (1e-6) amplifies a relative rounding
+of the kernel matrix by at most s_max / (2 sqrt(ridge)) ~ 2.4e3 (largest singular value s_max ~ 4.8), so
+two CPUs' weights differ by about 5e-13 of their scale (seen: 3e-13 to 5e-13). The tolerance is over a
+thousand times that and still far below anything a walk resolves. An elementwise relative test would not
+do: a weight near zero may differ by more than 1e-9 of itself."""
+
+
+def same_weights(a: PremotorNetwork, b: PremotorNetwork) -> bool:
+    """Whether two networks have the same shape and weights within :data:`WEIGHT_TOLERANCE` of the
+    largest |weight| (what a retraining on another CPU gives; bit-identical on one machine)."""
+    if a.weights.shape != b.weights.shape:
+        return False
+    scale = max(np.abs(a.weights).max(), np.abs(b.weights).max())
+    return bool(np.abs(a.weights - b.weights).max() <= WEIGHT_TOLERANCE * scale)
+
 
 def preset_training(preset: str, recording=None) -> Training:
     """Train a preset's default network from the Kiel recording (default: the configured folder).

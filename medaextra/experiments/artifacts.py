@@ -1,5 +1,6 @@
 """The shipped derived files (the presets' trained networks in ``data/derived``) and how they are
-regenerated bit-identically.
+regenerated: bit for bit on one machine, within :data:`~medaextra.control.networks.WEIGHT_TOLERANCE` of
+the largest weight on another CPU (BLAS rounds otherwise there).
 """
 
 from __future__ import annotations
