@@ -165,8 +165,8 @@ the package, with a docstring and a test); ``setup_hidden`` the setup cell (impo
 the page's content column (checked on the built book, tests/test_book_browser.py)."""
 
 NOT_YET_THIN: dict[str, dict[str, int | bool]] = {
-    "09_self_organized_gait.ipynb": {"code_lines": 264, "fits_column": True},
-    "10_emergence.ipynb": {"code_lines": 198, "fits_column": True},
+    "09_self_organized_gait.ipynb": {"code_lines": 135, "fits_column": True},
+    "10_emergence.ipynb": {"code_lines": 144, "fits_column": True},
 }
 """A ratchet, to be emptied: the rules the two chapters still being thinned break, per chapter. A number is
 a ceiling (``functions``: def and lambda nodes, ``line_lists``: cells not stored as lists of lines,

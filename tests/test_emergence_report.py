@@ -1,0 +1,103 @@
+"""Chapter 10's glue (experiments.emergence_report), on synthetic seeds with known gaits: each sentence
+follows its numbers."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from medaextra.control.learning import BudgetParams
+from medaextra.experiments import emergence as E
+from medaextra.experiments import emergence_report as R
+from medaextra.experiments import selforg
+from medaextra.experiments.results import SeedResult, SelforgResult
+from tests.test_emergence import BAD, GOOD
+from tests.test_results import seed_record
+
+
+def result(n_good, n=10, speed=0.35, fell=(), **fields):
+    """``n`` seeds, the first ``n_good`` locked on a tripod; ``fields`` set on every seed (a list: per seed)."""
+    seeds = []
+    for i in range(n):
+        extra = {k: (v[i] if isinstance(v, list) and len(v) == n else v) for k, v in fields.items()}
+        rec = seed_record(i, GOOD if i < n_good else BAD, speed=speed) | {"fell": i in fell} | extra
+        seeds.append(SeedResult.from_json(rec))
+    return SelforgResult(params=selforg.Cell(seconds=12.0), seeds=seeds)
+
+
+def test_the_scan_names_its_top_cell_and_whether_the_operating_point_is_it():
+    scan = {(0.01, 0.0): result(2), (0.03, 0.0): result(7), (0.03, 1.0): result(10)}
+    assert R.scores_above(scan, (0.01, 0.0)) == [(0.03, 1.0)]  # 10 of 10 against 2 of 10: more than chance
+    assert R.scores_above(scan, (0.03, 0.0)) == []  # 10 against 7 of 10: the intervals overlap
+    g = R.scan_glue(scan, (0.03, 1.0), (0.03, 0.0))
+    assert g["top_score"] == (1.0, ".2f") and g["here_score"] == (0.7, ".2f") and g["n_cells"] == (3, "d")
+    assert g["here_verdict"].startswith("no cell of the scan scores higher by more than chance over 10 seeds")
+    assert R.scan_glue(scan, (0.03, 1.0), (0.03, 1.0))["here_verdict"] == "it is that cell"
+    assert R.closest_template(scan) == pytest.approx(min(r.median_class_distance("measured") for r in scan.values()))
+
+
+@pytest.mark.parametrize("n_w, verdict", [(10, "scores higher, by more than chance, than"),
+                                          (5, "scores within chance of"), (0, "scores lower")])
+def test_the_swapped_weights_are_compared_by_chance_not_by_value(n_w, verdict):
+    here = result(10 if n_w == 0 else 2 if n_w == 10 else 6)
+    assert R.weights_glue(result(n_w), here)["w_verdict"].startswith(verdict)
+
+
+def test_the_coupling_verdict_follows_the_two_shares():
+    em = {mi: result(9) for mi in E.CLASS_MIS}
+    control = {mi: result(1) for mi in E.CLASS_MIS}
+    assert R.coupled(em, control, 0.1) and not R.coupled(control, em, 0.1)
+    g = R.control_glue(em, control, 0.1)
+    assert g["coupling_verdict"].startswith("What locks with coupling is the coupling's doing")
+    assert g["em_score_1"] == (0.9, ".2f") and g["mi_2"] == (0.15, "g")
+    assert R.control_glue(em, em, 0.1)["coupling_verdict"].startswith("Over 10 seeds the two shares")
+
+
+def test_duties_classes_and_their_glue():
+    duty = {0.05: 0.7, 0.1: 0.6, 0.15: 0.5}
+    em = {mi: result(9 if mi == 0.1 else 3, contact_duty_factor=[d] * 6, commanded_duty_factor=[d + 0.05] * 6)
+          for mi, d in duty.items()}
+    measured, commanded = R.duties(em)
+    assert measured.shape == commanded.shape == (3, 6)
+    np.testing.assert_allclose(measured.mean(axis=1), [0.7, 0.6, 0.5])
+    classes = {mi: E.class_share(em[mi]) for mi in E.CLASS_MIS}
+    assert R.class_count(classes, 0.8) == 1 and R.class_count(classes, 0.95) == 0
+    g = R.duty_glue(classes, measured, commanded, 1)
+    assert g["cduty_0"] == (pytest.approx(0.75), ".2f") and "MI 0.1: tripod in 90%" in g["classes"]
+
+
+def test_robustness_glue_names_what_keeps_the_pattern_and_what_fell():
+    robust = {"insect masses": result(5, fell=(0, 1), undefined=[["contact_duty_factor"]] * 1 + [[]] * 9),
+              "friction 0.3": result(9)}
+    assert R.early_falls(robust) == {"insect masses": 1, "friction 0.3": 0}
+    table = pd.DataFrame({"keeps the pattern": [1.0, 0.5, 0.9], "falls": [0, 2, 0]},
+                         index=["level floor (reference)", "insect masses", "friction 0.3"])
+    g = R.robust_glue(robust, table, 10, 10.0, None, 4.0)
+    assert g["kept"] == "friction 0.3" and g["fell"] == "insect masses (2 of 10)"
+    assert g["insect_fell"] == (2, "d") and g["insect_early"] == (1, "d")
+    assert "does not return" in g["knock_sentence"] and g["relock_sentence"] == "with RM disabled it relocks in 4 cycles"
+
+
+def test_the_cost_of_transport_ratio_is_against_the_open_loop_tripod():
+    here = result(5, cost_of_transport=[1.0, 3.0] * 5)
+    ol = E.OpenLoop(speed_bl_s=0.8, cost_of_transport=0.5, fell=False, max_tilt_deg=3.0)
+    assert R.cot_ratio(here, ol) == pytest.approx(4.0)
+    assert R.cot_ratio(here, E.OpenLoop(speed_bl_s=0.0, cost_of_transport=None, fell=False, max_tilt_deg=1.0)) is None
+    g = R.cot_glue(here, ol)
+    assert g["cot"] == (2.0, ".2f") and g["ol_tilt"] == (3.0, ".0f") and g["fall_tilt"] == (60.0, ".0f")
+
+
+def test_the_gain_glue_reads_rising_errors_settled_gains_and_the_per_leg_gains():
+    alphas = E.SCAN_ALPHAS
+    cells = {(mi, a): result(5, error_rate=a * (1 if mi != 0.15 else -1) + 0.1) for mi in E.CLASS_MIS for a in alphas}
+    curves = R.error_curves(cells)
+    assert list(curves) == list(E.CLASS_MIS)
+    np.testing.assert_allclose(curves[0.05][0], alphas)
+    np.testing.assert_allclose(curves[0.05][1], np.array(alphas) + 0.1)
+    per_leg = result(5, alpha_final=[0.02, 0.05, 0.01, 0.02, 0.04, 0.01])
+    assert R.middle_above(per_leg) and not R.middle_above(result(5, alpha_final=[0.05, 0.04, 0.01, 0.02, 0.04, 0.01]))
+    adaptive = {mi: result(5, alpha_final=[0.03] * 6, error_rate=0.12) for mi in E.CLASS_MIS}
+    settle = R.settled(adaptive)
+    assert settle[0.1] == (pytest.approx(0.03), pytest.approx(0.12))
+    g = R.gain_glue(per_leg, curves, settle, BudgetParams())
+    assert g["rising"] == "MI 0.05, MI 0.1" and g["pl_middle"] == (pytest.approx(0.045), ".3f")
+    assert g["settle_verdict"] == E.settle_text(settle, BudgetParams())
