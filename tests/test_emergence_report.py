@@ -78,8 +78,9 @@ def test_robustness_glue_names_what_keeps_the_pattern_and_what_fell():
 
 
 def test_the_cost_of_transport_ratio_is_against_the_open_loop_tripod():
-    here = result(5, cost_of_transport=[1.0, 3.0] * 5)
+    here = result(5, cost_of_transport=[1.0, 3.0, 2.0, 2.0, 50.0] * 2)  # one slow seed in five
     ol = E.OpenLoop(speed_bl_s=0.8, cost_of_transport=0.5, fell=False, max_tilt_deg=3.0)
+    assert R.median_cot(here) == 2.0  # the median: the slow seeds do not move it
     assert R.cot_ratio(here, ol) == pytest.approx(4.0)
     assert R.cot_ratio(here, E.OpenLoop(speed_bl_s=0.0, cost_of_transport=None, fell=False, max_tilt_deg=1.0)) is None
     g = R.cot_glue(here, ol)

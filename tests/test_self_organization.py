@@ -109,12 +109,20 @@ def test_pooled_locking_weighs_each_cell_by_its_seeds_and_the_verdicts_follow_th
 
 
 def test_neighbour_glue_names_the_cell_its_classes_and_whether_it_meets_the_share():
-    best = cell([[1.0] * 6] * 10, n_good=9, bad=scattered)
-    g = S.neighbour_glue((0.025, 0.01), best, 3.0)
+    grid = {(0.025, 0.01): cell([[1.0] * 6] * 10, n_good=9, bad=scattered),
+            (0.02, 0.01): cell([[1.0] * 6] * 10, n_good=5, bad=scattered)}
+    g = S.neighbour_glue(grid, (0.025, 0.01), 3.0)
     assert g["nb_best_alpha"] == (0.025, "g") and g["nb_best_g"] == (0.01, "g")
     assert g["nb_best_classes"] == "9 tripod" and g["nb_meets"] == "meets"  # 0.9 >= the 80 % share
-    assert S.neighbour_glue((0.02, 0.01), cell([[1.0] * 6] * 10, n_good=5, bad=scattered), 3.0)["nb_meets"] == \
-        "falls short of"
+    assert S.neighbour_glue(grid, (0.02, 0.01), 3.0)["nb_meets"] == "falls short of"
+
+
+def test_a_best_cell_is_called_the_best_only_when_it_is_ahead_by_more_than_chance():
+    grid = {"a": cell([[1.0] * 6] * 10, n_good=10, bad=scattered), "b": cell([[1.0] * 6] * 10, n_good=2, bad=scattered)}
+    assert S.rank_text(grid, "a") == "ahead of every other cell by more than chance over 10 seeds"
+    grid["c"] = cell([[1.0] * 6] * 10, n_good=8, bad=scattered)  # 8 of 10 against 10 of 10: within chance
+    assert S.rank_text(grid, "a") == ("the highest-scoring, but 1 of the other 2 cells are within chance of it over "
+                                      "10 seeds: among the best, not the best")
 
 
 def test_lag_glue_calls_it_a_lag_only_when_the_shift_removes_most_of_the_error():

@@ -365,7 +365,7 @@ def measured_targets(here: SelforgResult, control: SelforgResult, classes: dict,
     here, control : the operating point's cell and its uncoupled control
     classes : {mi: (class, share)} of the coupled cells across MI (:func:`class_share`)
     duty_means : array, shape (n_mi,), the measured stance share per MI, in MI order
-    cot_ratio : the operating point's cost of transport over the open-loop tripod's
+    cot_ratio : the operating point's median cost of transport over the open-loop tripod's
     falls : falls over the cells the chapter reports
     adaptive : {mi: result} of the adaptive gain across MI
     knock_cycles, relock_cycles : median recovery of the knock and the disabled-leg cells

@@ -133,18 +133,25 @@ def robust_glue(robust: dict, table: pd.DataFrame, n_seeds: int, at_s: float, kn
             "fell": ", ".join(f"{k} ({rows[k]['falls']} of {n_seeds})" for k in fell) if fell else "none"}
 
 
+def median_cot(result: SelforgResult) -> float | None:
+    """The median cost of transport over the seeds (None if no seed has one). The median, not the mean: a
+    seed that barely advances has a very large cost, and such seeds move the mean from one machine to
+    another (a 20-seed cell: mean-based ratio 2.89 on one build, 5.54 under ``MEDAEXTRA_PERTURB=3e-9``)."""
+    cot = [s.cost_of_transport for s in result.seeds if s.cost_of_transport is not None]
+    return float(np.median(cot)) if cot else None
+
+
 def cot_ratio(here: SelforgResult, open_loop: OpenLoop) -> float | None:
-    """The operating point's mean cost of transport over the open-loop tripod's (None without both)."""
-    cot = [s.cost_of_transport for s in here.seeds if s.cost_of_transport is not None]
-    return float(np.mean(cot)) / open_loop.cost_of_transport if cot and open_loop.cost_of_transport else None
+    """The operating point's median cost of transport over the open-loop tripod's (None without both)."""
+    cot = median_cot(here)
+    return cot / open_loop.cost_of_transport if cot is not None and open_loop.cost_of_transport else None
 
 
 def cot_glue(here: SelforgResult, open_loop: OpenLoop) -> dict:
-    """Speed, heading, straight share and cost of transport at the operating point, against the open-loop
-    tripod's speed, cost and largest tilt."""
-    cot = [s.cost_of_transport for s in here.seeds if s.cost_of_transport is not None]
+    """Speed, heading, straight share and median cost of transport at the operating point, against the
+    open-loop tripod's speed, cost and largest tilt."""
     return {"ol_speed": (open_loop.speed_bl_s, ".2f"), "ol_cot": (open_loop.cost_of_transport, ".2f"),
-            "cot": (float(np.mean(cot)), ".2f"), "cot_ratio": (cot_ratio(here, open_loop), ".2f"),
+            "cot": (median_cot(here), ".2f"), "cot_ratio": (cot_ratio(here, open_loop), ".2f"),
             "fall_tilt": (FALL_TILT_DEG, ".0f"), "straight": (here.straight_fraction(ONSET_S), ".0%"),
             "heading": (here.mean_heading_deg(), ".0f"), "speed": (here.aggregate["mean_speed_bl_s"], ".2f"),
             "ol_tilt": (open_loop.max_tilt_deg, ".0f")}

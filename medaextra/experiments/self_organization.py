@@ -188,12 +188,27 @@ def agreement_glue(main: dict[str, SelforgResult], fixed: str) -> dict:
         else f"a gap that {n_all} runs do not tell from chance"}
 
 
-def neighbour_glue(key: tuple[float, float], best: SelforgResult, onset_s: float) -> dict:
-    """The neighbour term's best cell (``key`` = (alpha, g)): its cluster and locked shares, pattern,
-    speed, convergence, classes, heading, and whether it meets the emergence share."""
+def rank_text(cells: dict, key, measure=study.locked_on_shared) -> str:
+    """Whether cell ``key`` (the highest by ``measure``, a share of seeds) beats every other cell of
+    ``cells`` by more than chance (90 % Wilson intervals apart), as a phrase for the prose; otherwise it
+    is among the best, not the best, and the phrase says how many are within chance of it."""
+    n, top = len(cells[key].seeds), measure(cells[key])
+    close = [k for k in cells if k != key and not stats.shares_separated(measure(cells[k]), len(cells[k].seeds), top, n)]
+    if not close:
+        return f"ahead of every other cell by more than chance over {n} seeds"
+    return (f"the highest-scoring, but {len(close)} of the other {len(cells) - 1} cells are within chance of it over "
+            f"{n} seeds: among the best, not the best")
+
+
+def neighbour_glue(grid: dict, key: tuple[float, float], onset_s: float) -> dict:
+    """The neighbour term's grid (``(alpha, g)`` -> result) and its best cell ``key``: how far ahead it is
+    (:func:`rank_text`), its cluster and locked shares, pattern, speed, convergence, classes, heading, and
+    whether it meets the emergence share."""
+    best = grid[key]
     agr, row = best.agreement(), best.row(onset_s)
     classes = [s.measured.gait_class for s in best.seeds if s.seed in agr.cluster_seeds]
-    return {"nb_best_alpha": (key[0], "g"), "nb_best_g": (key[1], "g"), "nb_best_cluster": (agr.cluster_fraction, ".0%"),
+    return {"nb_best_alpha": (key[0], "g"), "nb_best_g": (key[1], "g"), "nb_best_rank": rank_text(grid, key),
+            "nb_best_cluster": (agr.cluster_fraction, ".0%"),
             "nb_best_locked_cluster": (best.locked_in_cluster(), ".0%"),
             "nb_best_cmd_locked_cluster": (best.locked_in_cluster("commanded"), ".0%"),
             "nb_best_mean": row["measured: cluster mean (RF RM RH LF LM)"], "nb_best_speed": (row["speed [BL/s]"], ".2f"),
