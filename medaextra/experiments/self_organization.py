@@ -1,6 +1,8 @@
-"""Chapter 9: does a gait self-organize from own-load feedback? The chapter's settings, the foot-contact
-comparison, the step toward coordination (Tegotae) and the summary over every cell, as the numbers the
-chapter glues.
+"""Chapter 9: does a gait self-organize from own-load feedback? What the chapter glues, cell group by
+cell group: its settings, the main cells' agreement, the alpha scan, the ablation (:data:`ABLATIONS`),
+the neighbour-term grid (and whether its best cell is ahead by more than chance), the longer runs, the
+learner's lag, the recovery cells, the foot contacts, the step toward coordination (Tegotae) and the
+summary over every cell.
 
 Each ``*_glue`` function returns ``{name: (value, format)}`` (or ``{name: text}``) for
 :func:`medaextra.notebook.glue_all`; the functions take ``{name: SelforgResult}`` dicts, as
