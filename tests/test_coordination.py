@@ -18,7 +18,9 @@ DT = 0.01
 
 @pytest.mark.parametrize("field, value", [("rule", "walknet"), ("weighting", "even"), ("own_gain", -1.0),
                                           ("cruse_gain", np.nan), ("rule1_contralateral", 1),
-                                          ("hold_timeout_s", 0.0), ("rule2_delay_s", 2.0), ("reset", "yes")])
+                                          ("hold_timeout_s", 0.0), ("rule2_delay_s", 2.0), ("reset", "yes"),
+                                          ("antiphase_weight", -1.0), ("antiphase_window", 0.0),
+                                          ("antiphase_window", 0.6)])
 def test_bad_parameters_name_the_field(field, value):
     with pytest.raises(ValueError, match=f"CoordinationParams.{field}"):
         K.CoordinationParams(**{field: value})
@@ -88,6 +90,24 @@ def test_cruse_rule1_hold_ends_after_the_timeout():
     out, _, _, _, held = K.coordinated(psi, psi + DT / PERIOD, DUTY, np.ones(6), np.zeros(6), np.ones(6, bool),
                                        np.full(6, 0.05), PERIOD, DT, p)
     assert out[LEGS.index("LM")] > 0.6 and held[LEGS.index("LM")] == 0
+
+
+def test_half_cycle_target_excites_a_leg_whose_partner_nears_half_a_cycle_past_lift_off():
+    p = K.CoordinationParams(rule="cruse", rule2_contra=0.0, rule3_contra=0.0, rule2_weight=0.0, rule3_weight=0.0,
+                             antiphase_weight=2.0, antiphase_window=0.1)
+    psi = np.full(6, 0.35)  # late stance (stance share 0.58 > excite_from): no excitation but the target's
+    lf, rf = LEGS.index("LF"), LEGS.index("RF")
+    psi[rf] = np.mod(DUTY[rf] + 0.45, 1.0)  # RF lifted off 0.45 cycle ago: inside [0.4, 0.5)
+    rate, _ = K.cruse_rates(psi, DUTY, PERIOD, p)
+    assert rate[lf] == 1.0 + p.cruse_gain * 2.0  # exactly one partner in the window
+    assert np.all(np.delete(rate, lf) == 1.0)
+    psi[rf] = np.mod(DUTY[rf] + 0.5, 1.0)  # half a cycle past: the window has closed
+    rate, _ = K.cruse_rates(psi, DUTY, PERIOD, p)
+    np.testing.assert_array_equal(rate, 1.0)
+    off = replace(p, antiphase_weight=0.0)  # off: the rates of the rules without it, bit for bit
+    psi = np.random.default_rng(3).uniform(0, 1, (50, 6))
+    np.testing.assert_array_equal(K.cruse_rates(psi, DUTY, PERIOD, off)[0],
+                                  K.cruse_rates(psi, DUTY, PERIOD, replace(off, antiphase_window=0.3))[0])
 
 
 def test_cruse_excitation_only_speeds_late_stance():

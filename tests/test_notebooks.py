@@ -256,3 +256,34 @@ def test_every_chapter_is_thin(path):
     if "functions" not in excused:
         problems += [f"functions: cell {i}: {f}" for i, c in enumerate(code_cells(nb)) for f in functions_defined(c)]
     assert not problems, f"{path.name} is not thin: " + "; ".join(problems)
+
+
+def shown_claim_values(nb: dict) -> list[int]:
+    """Code cells a reader sees whose last statement is a bare ``claim(...)``: Jupyter would show its return
+    value (``True``) under the cell."""
+    shown = []
+    for i, c in enumerate(nb["cells"]):
+        tags = c.get("metadata", {}).get("tags", [])
+        if c["cell_type"] != "code" or "remove-cell" in tags or "remove-output" in tags:
+            continue
+        source = "".join(c["source"])
+        python = "\n".join("" if line.lstrip().startswith(("%", "!")) else line for line in source.splitlines())
+        body = ast.parse(python).body
+        last = body[-1] if body else None
+        if (isinstance(last, ast.Expr) and isinstance(last.value, ast.Call)
+                and getattr(last.value.func, "id", None) == "claim" and not source.rstrip().endswith(";")):
+            shown.append(i)
+    return shown
+
+
+def test_a_cell_ending_in_a_claim_is_caught_and_a_semicolon_silences_it():
+    nb = {"cells": [{"cell_type": "code", "metadata": {}, "source": ["x = 1\n", "claim(x == 1, \"one\")"]},
+                    {"cell_type": "code", "metadata": {}, "source": ["claim(True, \"t\");"]},
+                    {"cell_type": "code", "metadata": {"tags": ["remove-cell"]}, "source": ["claim(True, \"t\")"]}]}
+    assert shown_claim_values(nb) == [0]
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_no_cell_shows_a_claims_return_value(path):
+    cells = shown_claim_values(json.loads(path.read_text()))
+    assert not cells, f"{path.name}: cells {cells} end with claim(...) and would show 'True': end the line with ';'"

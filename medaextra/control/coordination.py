@@ -74,6 +74,11 @@ class CoordinationParams:
         of its stance (0: at touch-down, as in Walknet's rule 2; chapter 12 tries a delay).
     rule1_contralateral : bool
         ``cruse``: the swinging partner holds a leg too (rule 1 is ipsilateral in Walknet).
+    antiphase_weight, antiphase_window : float
+        ``cruse``: a contralateral half-cycle target (the book's own rule, not one of Cruse's): a leg is
+        excited with ``antiphase_weight`` while its partner is between ``0.5 - antiphase_window`` and
+        half a cycle past the partner's own lift-off, so partners settle half a cycle apart, as the
+        contralateral legs of insects alternate (:cite:`wilson1966`). 0: off.
     hold_timeout_s : float
         Longest rule-1 hold, s.
     reset : bool
@@ -94,6 +99,8 @@ class CoordinationParams:
     excite_from: float = 0.5  # the book's choice: the second half of stance
     rule2_delay_s: float = 0.0  # Walknet's rule 2: the start of stance
     rule1_contralateral: bool = True  # the book's choice: neighbours on both sides never lift off together
+    antiphase_weight: float = 0.0  # off: chapter 12's slow end tries it
+    antiphase_window: float = 0.1  # the book's choice: the last tenth of a cycle before the half
     hold_timeout_s: float = 0.3  # design choice: longer than the 0.2-s swing
     reset: bool = False
     reset_up: float = 0.25  # Sun et al. 2021 (second-hand): low-passed load crossing 0.25 upward
@@ -104,11 +111,12 @@ class CoordinationParams:
         check_choice(owner, "rule", self.rule, RULES)
         check_choice(owner, "weighting", self.weighting, WEIGHTINGS)
         for name in ("own_gain", "neighbour_gain", "rule2_weight", "rule2_contra", "rule3_weight",
-                     "rule3_contra", "cruse_gain"):
+                     "rule3_contra", "cruse_gain", "antiphase_weight"):
             check_in_range(owner, name, getattr(self, name), 0.0, 20.0)  # O(1) by construction
         check_in_range(owner, "excite_from", self.excite_from, 0.0, 0.99)
         check_in_range(owner, "rule2_delay_s", self.rule2_delay_s, 0.0, 1.0)  # s; a stance lasts 0.2-0.5 s
         check_bool(owner, "rule1_contralateral", self.rule1_contralateral)
+        check_in_range(owner, "antiphase_window", self.antiphase_window, 0.0, 0.5, low_open=True)
         check_in_range(owner, "hold_timeout_s", self.hold_timeout_s, 0.0, 10.0, low_open=True)
         check_bool(owner, "reset", self.reset)
         check_in_range(owner, "reset_up", self.reset_up, 0.0, 10.0, low_open=True)
@@ -203,8 +211,9 @@ def cruse_rates(psi: np.ndarray, duty: np.ndarray, period_s: float,
     or its partner). Rule 2: early stance of the leg behind (``rule2_weight``) or of the partner
     (``rule2_contra``; 30 % of stance from ``rule2_delay_s`` after touch-down) excites lift-off. Rule 3:
     the last 40 % of stance of the leg in front (``rule3_weight``, rising linearly to lift-off) or of the
-    partner (``rule3_contra``) excites it. The excitation speeds up stance from ``excite_from`` of it on:
-    ``rate = 1 + cruse_gain x excitation``.
+    partner (``rule3_contra``) excites it. The half-cycle target (``antiphase_weight``): the partner in the
+    last ``antiphase_window`` cycle before half a cycle past its lift-off excites it. The excitation speeds up
+    stance from ``excite_from`` of it on: ``rate = 1 + cruse_gain x excitation``.
     """
     stance_share = psi / duty
     swing = psi >= duty
@@ -213,6 +222,10 @@ def cruse_rates(psi: np.ndarray, duty: np.ndarray, period_s: float,
     late = np.where(~swing, np.clip((stance_share - 0.6) / 0.4, 0.0, 1.0), 0.0)
     excitation = (params.rule2_weight * (early @ POSTERIOR.T) + params.rule2_contra * (early @ CONTRALATERAL.T)
                   + params.rule3_weight * (late @ ANTERIOR.T) + params.rule3_contra * (late @ CONTRALATERAL.T))
+    if params.antiphase_weight:  # off by default: the other cells' rates stay bit for bit as they were
+        since_lift = np.mod(psi - duty, 1.0)
+        near_half = ((since_lift >= 0.5 - params.antiphase_window) & (since_lift < 0.5)).astype(float)
+        excitation = excitation + params.antiphase_weight * (near_half @ CONTRALATERAL.T)
     rate = np.where(~swing & (stance_share >= params.excite_from), 1.0 + params.cruse_gain * excitation, 1.0)
     blockers = POSTERIOR + (CONTRALATERAL if params.rule1_contralateral else 0.0)
     blocked = (swing.astype(float) @ blockers.T) > 0

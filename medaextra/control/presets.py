@@ -94,6 +94,11 @@ PRESETS: tuple[str, ...] = tuple(REGISTRY)
 PHASE_ONLY: tuple = (("alpha", 0.0), ("feedback.rule", "local"), ("feedback.neighbour_gain", 0.0))
 """No load into the CPG's input: a phase mechanism alone (the touch-down gate of the body stays)."""
 
+PARTNERS_HALF_A_CYCLE: tuple = (("coordination.rule", "cruse"), ("coordination.antiphase_weight", 2.0),
+                                 ("coordination.rule2_contra", 0.0), ("coordination.rule3_contra", 0.0))
+"""Cruse's rules whose contralateral excitation is the half-cycle target alone (weight 2, the book's choice: in
+the reduced model at MI 0.02, weight 1 put 0.91 and weight 2 0.99 of 200 random starts in the wave)."""
+
 MECHANISMS: dict[str, tuple[str, tuple]] = {
     "own load": ("the thesis's rule: each leg's own load into its CPG (alpha F_i)",
                  (("feedback.rule", "local"),)),
@@ -113,6 +118,8 @@ MECHANISMS: dict[str, tuple[str, tuple]] = {
     "Cruse, noise-free design": ("rule 2 delayed 50 ms, no contralateral excitation: best in the noise-free model",
                                  PHASE_ONLY + (("coordination.rule", "cruse"), ("coordination.rule2_delay_s", 0.05),
                                                ("coordination.rule2_contra", 0.0), ("coordination.rule3_contra", 0.0))),
+    "Cruse, partners half a cycle apart": ("Cruse's rules with the partners' excitation replaced by a half-cycle target",
+                                           PHASE_ONLY + PARTNERS_HALF_A_CYCLE),
     "Cruse + reset": ("Cruse's rules with the hysteresis reset instead of the gate",
                       PHASE_ONLY + (("coordination.rule", "cruse"), ("coordination.reset", True), ("gate.mode", "none"),
                                     ("gate.descent_m_s", 0.0))),

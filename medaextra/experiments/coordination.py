@@ -302,10 +302,6 @@ def winner_cells(at_s: float, preset: str = "coordinated") -> dict[str, Cell]:
             "one leg off": Cell(preset=preset, perturbation=(("disable", "RF", at_s),))}
 
 
-
-
-
-
 def predictions(models: dict, n_starts: int, seconds: float = 20.0, noise: float | None = None,
                 jobs: int | None = None) -> dict:
     """:func:`medaextra.analysis.phase_model.predict` of every model (key -> PhaseModel), with its own
@@ -324,10 +320,6 @@ def model_table(predicted: dict, bodies: dict) -> pd.DataFrame:
     return _by_mechanism(pd.DataFrame({key: model_row(p, bodies[key]) for key, p in predicted.items()}).T)
 
 
-
-
-
-
 def late_swing_response(responses: dict, from_phase: float = 0.8) -> float:
     """The largest phase change (cycles) of any leg after a pulse at or after ``from_phase`` of the pulsed
     leg's step (late swing, where the touch-down gate acts), over the responses (name -> PhaseResponse)."""
@@ -343,9 +335,14 @@ def largest_distance(table: pd.DataFrame) -> float | None:
 def fitted_models(names, mis, seconds: float, seed: int = 1, jobs: int | None = None) -> dict:
     """:func:`fitted_model` of each mechanism in ``names`` at each MI of ``mis``, keyed ``(name, mi)``, each
     fitted to one walk of ``seconds`` s of ``seed`` (the walks on ``jobs`` worker processes)."""
-    keys = [(name, mi) for name in names for mi in mis]
-    cells = [(mechanism_cell(name, mi=mi, seconds=seconds), seed) for name, mi in keys]
-    return dict(zip(keys, run_parallel(_fitted, cells, jobs=jobs)))
+    return fitted_cells({(name, mi): mechanism_cell(name, mi=mi, seconds=seconds) for name in names for mi in mis},
+                        seed=seed, jobs=jobs)
+
+
+def fitted_cells(cells: dict, seed: int = 1, jobs: int | None = None) -> dict:
+    """:func:`fitted_model` of each cell (key -> :class:`Cell`), each fitted to one walk of ``seed`` (the walks
+    on ``jobs`` worker processes), by key."""
+    return dict(zip(cells, run_parallel(_fitted, [(cell, seed) for cell in cells.values()], jobs=jobs)))
 
 
 def _fitted(item: tuple) -> PhaseModel:

@@ -1,0 +1,63 @@
+"""Chapter 12's numbers and sentences: what its model-design and winner sections glue (the cells, tables and
+the model are :mod:`medaextra.experiments.coordination`; the slow end :mod:`medaextra.experiments.slow_end`).
+
+Each ``*_glue`` function returns ``{name: (value, format)}`` for :func:`medaextra.notebook.glue_all`; the
+chapter keeps its claims, on the numbers the ``*_numbers`` functions return.
+"""
+
+from __future__ import annotations
+
+from medaextra.experiments.coordination import model_misses
+from medaextra.experiments.study import locked_share
+from medaextra.experiments.targets import majority_text, mean_duty, pattern_report, template_error
+
+DESIGN: tuple = ("Cruse, noise-free design", 0.1)
+CRUSE: tuple = ("Cruse's rules", 0.1)
+"""The (mechanism, MI) keys of the design the noise-free model favours and of Cruse's rules."""
+
+
+def _text(values, fmt: str = ".2f", sep: str = ", ") -> str:
+    return sep.join(format(v, fmt) for v in values)
+
+
+def design_numbers(compare, noisy: dict, clean: dict, body: dict, mis, slow_mi: float = 0.05) -> dict:
+    """The model-design comparison: ``cruse_d`` (Cruse's rules' model-to-body distance at each of ``mis``,
+    from :func:`~medaextra.experiments.coordination.model_table` ``compare``), and for the design and Cruse's
+    rules (in this order) ``design_err`` (the noise-free prediction's distance from the tripod template),
+    ``basins`` (the noisy prediction's main basin) and ``slow_locked`` (the body's locked share at
+    ``slow_mi``); ``model_fails``, the rows where the model misses the body."""
+    return {"cruse_d": [compare.loc[(CRUSE[0], mi), "distance [cycles]"] for mi in mis],
+            "design_err": [template_error(clean[key].pattern) for key in (DESIGN, CRUSE)],
+            "basins": [noisy[key].basin for key in (DESIGN, CRUSE)],
+            "slow_locked": [locked_share(body[(key[0], slow_mi)]) for key in (DESIGN, CRUSE)],
+            "model_fails": model_misses(compare)}
+
+
+def design_glue(numbers: dict) -> dict:
+    """:func:`design_numbers` as the prose names them."""
+    n = numbers
+    return {"cruse_d": (_text(n["cruse_d"], sep=" and "), None), "design_noisy": (n["basins"][0], ".2f"),
+            "cruse_noisy": (n["basins"][1], ".2f"), "design_body": (n["slow_locked"][0], ".2f"),
+            "cruse_body": (n["slow_locked"][1], ".2f"), "design_err": (n["design_err"][0], ".2f"),
+            "cruse_err": (n["design_err"][1], ".2f"), "model_fails": (", ".join(n["model_fails"]) or "none", None)}
+
+
+def sweep_numbers(sweep: dict, slow_mi: float = 0.05) -> dict:
+    """The winner across MI (``sweep``: MI -> result): ``duty``, the measured stance share at each MI, and
+    ``slow``, :func:`~medaextra.experiments.targets.pattern_report` of the shared pattern at ``slow_mi``
+    against the tetrapod."""
+    return {"duty": [mean_duty(r) for r in sweep.values()],
+            "slow": pattern_report(sweep[slow_mi].cluster_mean("measured"), "tetrapod")}
+
+
+def sweep_glue(sweep: dict, numbers: dict, same_controller: bool) -> dict:
+    """:func:`sweep_numbers` as the prose names them (``same_controller``: whether the preset runs the
+    mechanism's controller)."""
+    duty, slow = numbers["duty"], numbers["slow"]
+    return {"same_controller": ("identical" if same_controller else "different", None),
+            "classes_by_mi": (majority_text(sweep), None),
+            "duty_by_mi": (_text(duty) + " at MI " + _text(sweep, "g"), None),
+            "slow_d": (slow["distance"], ".2f"), "slow_contra": (slow["contralateral"], ".2f"),
+            "slow_lag": (_text(slow["lags"] or []), None),
+            "slow_verdict": ("beyond" if (slow["distance"] or 0) > 0.15 else "within", None),
+            "duty_slow": (duty[0], ".2f"), "duty_fast": (duty[-1], ".2f")}

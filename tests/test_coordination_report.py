@@ -1,0 +1,39 @@
+"""Chapter 12's glue (experiments.coordination_report), on synthetic seeds and predictions: each number is
+read from the table or prediction it names."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from medaextra.analysis.gait import TEMPLATES
+from medaextra.experiments import coordination_report as R
+from medaextra.experiments import slow_end as E
+from medaextra.experiments.results import SelforgResult
+from tests.test_slow_end import RIPPLE, _prediction, _seed
+
+
+@pytest.fixture(scope="module")
+def cells():
+    return E.slow_cells(20.0)
+
+
+def test_design_and_sweep_numbers_are_read_from_their_tables(cells):
+    half = SelforgResult(cells[E.HALF], [_seed(s, RIPPLE, RIPPLE) for s in range(1, 3)])
+    tripod = np.array(TEMPLATES["tripod"])
+    compare = pd.DataFrame({"distance [cycles]": [0.02, 0.01]},
+                           index=pd.MultiIndex.from_tuples([(R.CRUSE[0], 0.05), R.CRUSE]))
+    compare["model: pattern"], compare["body: pattern"] = "-", "-"
+    noisy = {R.DESIGN: _prediction(tripod, 0.2), R.CRUSE: _prediction(tripod, 0.6)}
+    clean = {R.DESIGN: _prediction(tripod + 0.02, 0.9), R.CRUSE: _prediction(tripod + 0.1, 0.9)}
+    body = {(R.DESIGN[0], 0.05): half, (R.CRUSE[0], 0.05): half}
+    n = R.design_numbers(compare, noisy, clean, body, (0.05, 0.1))
+    assert n["cruse_d"] == [0.02, 0.01] and n["basins"] == [0.2, 0.6] and n["slow_locked"] == [1.0, 1.0]
+    assert n["design_err"] == pytest.approx([0.02, 0.1])
+    g = R.design_glue(n)
+    assert g["cruse_d"] == ("0.02 and 0.01", None) and g["design_err"] == (pytest.approx(0.02), ".2f")
+    sweep = {0.05: half, 0.1: SelforgResult(cells[E.HALF], [_seed(1, tripod, tripod)])}
+    s = R.sweep_numbers(sweep)
+    assert s["duty"] == pytest.approx([0.8, 0.8]) and s["slow"]["contralateral"] == pytest.approx(0.0, abs=1e-9)
+    sg = R.sweep_glue(sweep, s, True)
+    assert sg["same_controller"] == ("identical", None) and sg["duty_by_mi"][0] == "0.80, 0.80 at MI 0.05, 0.1"
+    assert sg["slow_verdict"] == ("beyond", None)  # the ripple is a sixth of a cycle from the tetrapod

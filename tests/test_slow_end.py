@@ -1,0 +1,107 @@
+"""Chapter 12's slow end (experiments.slow_end), on synthetic seeds and predictions with known patterns: each
+number and sentence follows its inputs."""
+
+import numpy as np
+import pytest
+
+from medaextra.analysis.gait import TEMPLATES, classify
+from medaextra.analysis.phase_model import Prediction
+from medaextra.control.cpg import period
+from medaextra.control.presets import PARTNERS_HALF_A_CYCLE
+from medaextra.experiments import slow_end as E
+from medaextra.experiments.results import GaitView, SeedResult, SelforgResult
+from medaextra.legs import LEGS
+
+WAVE = np.array(TEMPLATES["wave"])
+RIPPLE = np.array([1 / 6, 5 / 6, 0.5, 2 / 3, 1 / 3, 0.0])  # lags a third, partners half a cycle apart
+
+
+def _view(phases, locked=True):
+    phases = np.mod(np.asarray(phases, float), 1.0)
+    cls, distance, template = classify(phases)
+    return GaitView(locked=locked, gait_class=cls, template=template, class_distance=distance, convergence_cycles=3,
+                    convergence_s=2.0, mean_phases=list(phases), max_window_std_rad=0.01, period_cv=0.01,
+                    duty=[0.8] * 6, direction="back-to-front", steps_per_cycle=[1.0] * 6, cycles=20, phases=[])
+
+
+def _seed(seed, commanded, measured, locked=True):
+    return SeedResult(seed=seed, commanded=_view(commanded, locked), measured=_view(measured, locked), speed_bl_s=0.4,
+                      fell=False, heading_change_deg=5.0, alpha_final=[0.0] * 6, cost_of_transport=3.0, distance_m=1.0,
+                      cycle_starts=[], locked_variants={}, contact_duty_factor=[0.8] * 6,
+                      commanded_duty_factor=[0.8] * 6, tcs=0.0)
+
+
+def _early(pattern, leg, by):
+    p = np.array(pattern, float)
+    p[LEGS.index(leg)] -= by
+    return p
+
+
+def _prediction(pattern, basin):
+    return Prediction(n_starts=100, locked_share=basin, classes={}, pattern=None if pattern is None else np.asarray(pattern),
+                      basin=basin, convergence_cycles=3.0, duty=np.full(6, 0.8))
+
+
+@pytest.fixture(scope="module")
+def cells():
+    return E.slow_cells(20.0)
+
+
+def test_the_three_cells_share_the_slow_mi_and_differ_in_one_thing_each(cells):
+    assert list(cells) == [E.WINNER, E.HALF, E.SHORT]
+    winner, half, short = (c.controller_params() for c in cells.values())
+    assert {winner.mi, half.mi, short.mi} == {E.SLOW_MI} and all(c.seconds == 20.0 for c in cells.values())
+    assert winner.coordination.antiphase_weight == 0.0 and half.coordination.antiphase_weight > 0
+    assert half.coordination == short.coordination and short.swing_s == E.SHORT_SWING_S != half.swing_s
+    assert dict(PARTNERS_HALF_A_CYCLE)["coordination.rule2_contra"] == 0.0
+
+
+def test_the_swing_share_is_the_swing_over_the_cpg_period(cells):
+    result = SelforgResult(cells[E.SHORT], [])
+    assert E.swing_share(result) == pytest.approx(E.SHORT_SWING_S / (period(E.SLOW_MI) * 0.01))
+
+
+def test_a_fore_leg_unloading_early_is_its_lead_over_the_commanded_event(cells):
+    seeds = [_seed(1, WAVE, _early(WAVE, "LF", 0.35)), _seed(2, WAVE, _early(WAVE, "RF", 0.3)),
+             _seed(3, WAVE, _early(WAVE, "LM", 0.4))]  # a middle leg's lead is not counted
+    assert E.fore_lead(SelforgResult(cells[E.SHORT], seeds)) == pytest.approx(0.3)
+    assert E.fore_lead(SelforgResult(cells[E.SHORT], [])) is None
+
+
+def _results(cells, n=4):
+    winner = [_seed(s, RIPPLE, RIPPLE, locked=s == 1) for s in range(1, n + 1)]
+    half = [_seed(s, RIPPLE, RIPPLE) for s in range(1, n + 1)]
+    short = [_seed(s, WAVE, _early(WAVE, "LF", 0.35)) for s in range(1, n + 1)]
+    return {k: SelforgResult(cells[k], seeds) for k, seeds in zip(cells, (winner, half, short))}
+
+
+def test_the_table_reads_each_cell_three_ways_and_the_checks_follow_it(cells):
+    results = _results(cells)
+    predicted = {E.WINNER: _prediction(RIPPLE, 0.5), E.HALF: _prediction(RIPPLE + [0.02, 0, 0, 0, 0, 0], 0.9),
+                 E.SHORT: _prediction(WAVE + 0.01, 0.95)}
+    table = E.slow_table(predicted, results)
+    assert list(table.index) == list(cells)
+    assert table.loc[E.SHORT, "model: class"] == "wave" and table.loc[E.SHORT, "commanded: class"] == "wave"
+    assert table.loc[E.SHORT, "commanded: in class"] == 1.0 and table.loc[E.SHORT, "in class"] == 0.0
+    assert table.loc[E.SHORT, "fore leg early [cycles]"] == pytest.approx(0.35)
+    assert table.loc[E.WINNER, "locked"] == 0.25 and table.loc[E.HALF, "locked"] == 1.0
+    assert table.loc[E.HALF, "model to body [cycles]"] == pytest.approx(0.02)
+    assert E.model_wave(predicted[E.SHORT]) and not E.model_wave(predicted[E.HALF])
+    assert not E.model_wave(_prediction(WAVE, 0.4)) and not E.model_wave(_prediction(WAVE + 0.08, 0.9))
+    assert E.commanded_only(table.loc[E.SHORT]) and not E.commanded_only(table.loc[E.HALF])
+    assert E.model_within(table, (E.WINNER, E.HALF)) and not E.model_within(table, (E.WINNER, E.HALF), 0.01)
+    rip = E.ripple(results[E.HALF])
+    assert rip["contralateral"] == pytest.approx(0.0, abs=1e-9) and np.allclose(rip["lags"], 1 / 3, atol=0.01)
+    assert E.is_ripple(rip, tolerance=abs(1 / 3 - rip["swing"]) + 0.01) and not E.is_ripple(rip, tolerance=0.01)
+    g = E.slow_glue(table, predicted, rip, n_seeds=4, seconds=20.0)
+    assert g["slow_lock_verdict"] == ("a difference 4 seeds do not tell from chance", None)  # 1 of 4 against 4 of 4
+    assert g["wave_commanded_class"] == ("wave", None) and g["wave_fore_lead"][0] == pytest.approx(0.35)
+    assert g["wave_model_d"][0] == pytest.approx(0.01) and g["slow_seconds"] == (20.0, ".0f")
+
+
+def test_the_verdict_says_more_than_chance_when_the_intervals_part(cells):
+    results = _results(cells, n=12)
+    predicted = {k: _prediction(None, 0.0) for k in cells}
+    g = E.slow_glue(E.slow_table(predicted, results), predicted, E.ripple(results[E.HALF]), 12, 20.0)
+    assert g["slow_lock_verdict"] == ("by more than chance", None)  # 1 of 12 against 12 of 12
+    assert g["wave_model_d"] == ("-", None) and g["wave_basin"] == (0.0, ".2f")
