@@ -2,6 +2,7 @@
 number and sentence follows its inputs."""
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from medaextra.analysis.gait import TEMPLATES, classify
@@ -89,10 +90,16 @@ def test_the_table_reads_each_cell_three_ways_and_the_checks_follow_it(cells):
     assert E.model_wave(predicted[E.SHORT]) and not E.model_wave(predicted[E.HALF])
     assert not E.model_wave(_prediction(WAVE, 0.4)) and not E.model_wave(_prediction(WAVE + 0.08, 0.9))
     assert E.commanded_only(table.loc[E.SHORT]) and not E.commanded_only(table.loc[E.HALF])
+    near = table.loc[E.HALF].copy()
+    near["to nearest template [cycles]"] = 0.1
+    assert E.unclassified(table.loc[E.HALF]) and not E.unclassified(near)
+    assert not E.unclassified(pd.Series({"to nearest template [cycles]": float("nan")}))
     assert E.model_within(table, (E.WINNER, E.HALF)) and not E.model_within(table, (E.WINNER, E.HALF), 0.01)
     rip = E.ripple(results[E.HALF])
     assert rip["contralateral"] == pytest.approx(0.0, abs=1e-9) and np.allclose(rip["lags"], 1 / 3, atol=0.01)
-    assert E.is_ripple(rip, tolerance=abs(1 / 3 - rip["swing"]) + 0.01) and not E.is_ripple(rip, tolerance=0.01)
+    beyond = 1 / 3 - rip["swing"]  # the synthetic lags are a third
+    assert E.is_ripple(rip, above=beyond + 0.01) and not E.is_ripple(rip, above=beyond - 0.01)
+    assert not E.is_ripple({**rip, "contralateral": 0.06}, above=1.0) and not E.is_ripple({**rip, "contralateral": None})
     g = E.slow_glue(table, predicted, rip, n_seeds=4, seconds=20.0)
     assert g["slow_lock_verdict"] == ("a difference 4 seeds do not tell from chance", None)  # 1 of 4 against 4 of 4
     assert g["wave_commanded_class"] == ("wave", None) and g["wave_fore_lead"][0] == pytest.approx(0.35)

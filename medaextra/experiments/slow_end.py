@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from medaextra.analysis.gait import classify
+from medaextra.analysis.gait import CLASS_DISTANCE_MAX, classify
 from medaextra.analysis.phase_model import Prediction
 from medaextra.analysis.stats import shares_separated
 from medaextra.control.cpg import period
@@ -56,11 +56,11 @@ def swing_share(result: SelforgResult) -> float:
 
 def ripple(result: SelforgResult) -> dict:
     """:func:`~medaextra.experiments.targets.pattern_report` of the measured shared pattern of ``result``
-    against the tetrapod, with ``swing`` (:func:`swing_share`) and ``lag_from_swing``: the ipsilateral
-    lags' largest distance from the swing share (None for no pattern)."""
+    against the tetrapod, with ``swing`` (:func:`swing_share`) and ``beyond_swing``: how far each ipsilateral
+    lag exceeds the swing share, cycles (None for no pattern)."""
     report, swing = pattern_report(result.cluster_mean("measured")), swing_share(result)
     lags = report["lags"]
-    return {**report, "swing": swing, "lag_from_swing": None if lags is None else max(abs(x - swing) for x in lags)}
+    return {**report, "swing": swing, "beyond_swing": None if lags is None else [x - swing for x in lags]}
 
 
 def model_wave(prediction: Prediction, tolerance: float = 0.05) -> bool:
@@ -77,11 +77,18 @@ def commanded_only(row: pd.Series, lead: float = 0.25) -> bool:
             and early is not None and early > lead)
 
 
-def is_ripple(report: dict, tolerance: float = 0.05) -> bool:
+def is_ripple(report: dict, tolerance: float = 0.05, below: float = 0.02, above: float = 0.1) -> bool:
     """Whether a :func:`ripple` report has the partners within ``tolerance`` cycle of half a cycle apart and
-    every ipsilateral lag within ``tolerance`` of the swing share."""
+    ipsilateral neighbours a swing apart or a little more: every lag between ``below`` cycle less and
+    ``above`` more than the swing share (rule 1 keeps a leg down until the leg behind has landed)."""
     return (report["contralateral"] is not None and report["contralateral"] < tolerance
-            and report["lag_from_swing"] < tolerance)
+            and all(-below <= x <= above for x in report["beyond_swing"]))
+
+
+def unclassified(row: pd.Series) -> bool:
+    """Whether a :func:`slow_row`'s seeds lie, in the median, farther from every template than the class bound."""
+    d = row["to nearest template [cycles]"]
+    return d is not None and np.isfinite(d) and d > CLASS_DISTANCE_MAX
 
 
 def model_within(table: pd.DataFrame, keys, tolerance: float = 0.1) -> bool:
