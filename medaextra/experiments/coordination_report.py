@@ -7,6 +7,7 @@ chapter keeps its claims, on the numbers the ``*_numbers`` functions return.
 
 from __future__ import annotations
 
+from medaextra.analysis.gait import CLASS_DISTANCE_MAX
 from medaextra.experiments.coordination import model_misses
 from medaextra.experiments.study import locked_share
 from medaextra.experiments.targets import majority_text, mean_duty, pattern_report, template_error
@@ -59,5 +60,5 @@ def sweep_glue(sweep: dict, numbers: dict, same_controller: bool) -> dict:
             "duty_by_mi": (_text(duty) + " at MI " + _text(sweep, "g"), None),
             "slow_d": (slow["distance"], ".2f"), "slow_contra": (slow["contralateral"], ".2f"),
             "slow_lag": (_text(slow["lags"] or []), None),
-            "slow_verdict": ("beyond" if (slow["distance"] or 0) > 0.15 else "within", None),
+            "slow_verdict": ("beyond" if (slow["distance"] or 0) > CLASS_DISTANCE_MAX else "within", None),
             "duty_slow": (duty[0], ".2f"), "duty_fast": (duty[-1], ".2f")}

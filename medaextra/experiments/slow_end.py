@@ -43,8 +43,9 @@ def slow_end(runner, n_starts: int, jobs: int | None = None) -> tuple[dict, dict
     """The three cells run by ``runner`` (a :class:`medaextra.experiments.study.Runner`: its seeds and walk
     length), the reduced model of each fitted to its walk of seed 1 and run from ``n_starts`` random starts,
     and :func:`slow_table`: ``(results, predictions, table)``, each by row name."""
-    results = runner.many(slow_cells(runner.seconds))
-    predicted = predictions(fitted_cells(slow_cells(runner.seconds), jobs=jobs), n_starts, jobs=jobs)
+    cells = slow_cells(runner.seconds)
+    results = runner.many(cells)
+    predicted = predictions(fitted_cells(cells, jobs=jobs), n_starts, jobs=jobs)
     return results, predicted, slow_table(predicted, results)
 
 
