@@ -172,6 +172,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", dest="changes",
                    help="any ControllerParams change, dotted for a group's field, the value as JSON "
                         "(repeatable), e.g. --set coordination.rule=\"cruse\" --set gate.timeout_s=0.2")
+    p.add_argument("--sim-set", action="append", default=[], metavar="FIELD=VALUE", dest="sim_changes",
+                   help="any SimParams change, dotted for the joints' field, the value as JSON (repeatable, "
+                        "after --soft-feet and --friction), e.g. --sim-set actuation.spring_nm_per_rad=80")
     p.add_argument("--neighbour", type=_number(0.0, 10.0), default=0.0,
                    help="Owaki-style neighbour-load gain (default 0: decoupled legs)")
     p.add_argument("--rule", choices=tuple(RULES), default=None,

@@ -362,9 +362,8 @@ def cmd_selforg(args: argparse.Namespace) -> int:
     if args.swing is not None:
         overrides += (("swing_s", args.swing),)
     overrides += tuple(parse_change(text) for text in args.changes)
-    sim = SOFT_FEET if args.soft_feet else ()
-    if args.friction is not None:
-        sim += (("foot_friction", args.friction),)
+    sim = (SOFT_FEET if args.soft_feet else ()) + (() if args.friction is None else (("foot_friction", args.friction),))
+    sim += tuple(parse_change(text, "--sim-set", "actuation.spring_nm_per_rad=80") for text in args.sim_changes)
     params = selforg.Cell(preset=args.preset, alpha=_preset_alpha(args.alpha), mi=args.mi,
                           seconds=args.seconds, compliant=not args.stiff, perturbation=perturbation,
                           overrides=overrides, sim_overrides=sim, terrain=args.terrain, masses=args.masses)

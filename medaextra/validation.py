@@ -139,18 +139,18 @@ def parse_weights(text: str) -> tuple[float, float, float]:
     return values
 
 
-def parse_change(text: str) -> tuple:
-    """``FIELD=VALUE`` of ``--set`` as a ``(field, value)`` override, the value read as JSON (a bare word
-    is a string). Errors name the flag and the text."""
+def parse_change(text: str, flag: str = "--set", example: str = "coordination.rule=cruse") -> tuple:
+    """``FIELD=VALUE`` of ``flag`` (``--set``, ``--sim-set``) as a ``(field, value)`` override, the value read
+    as JSON (a bare word is a string). Errors name the flag and the text."""
     field, sep, raw = text.partition("=")
     if not sep or not field.strip():
-        raise ValueError(f"--set = {text!r} is invalid: expected FIELD=VALUE, e.g. coordination.rule=cruse")
+        raise ValueError(f"{flag} = {text!r} is invalid: expected FIELD=VALUE, e.g. {example}")
     try:
         value = json.loads(raw)
     except json.JSONDecodeError:
         value = raw
     if not isinstance(value, (str, int, float, bool)) or (isinstance(value, float) and value != value):
-        raise ValueError(f"--set = {text!r} is invalid: the value must be a number, true/false or a string")
+        raise ValueError(f"{flag} = {text!r} is invalid: the value must be a number, true/false or a string")
     return field.strip(), value
 
 

@@ -8,6 +8,7 @@ import pytest
 from medaextra import cli
 from medaextra.control.presets import EMERGENT_ALPHA
 from medaextra.data import synthetic
+from medaextra.experiments import selforg
 
 
 def run(*args):
@@ -254,6 +255,21 @@ def test_selforg_mechanism_and_set_reach_the_cell(capsys):
                        ("nofield=1", "'nofield'"), ("gate.timeout_s", "--set = 'gate.timeout_s' is invalid"),
                        ("gate.timeout_s=[1]", "must be a number")):
         assert cli.main(["selforg", "--seeds", "1", "--seconds", "6", "--no-cache", "--set", bad]) == 2
+        assert named in capsys.readouterr().err
+
+
+def test_sim_set_reaches_the_simulator_half_and_names_a_bad_field(capsys):
+    args = ["selforg", "--mechanism", "Cruse's rules", "--seeds", "1", "--seconds", "6", "--no-cache", "--json",
+            "--friction", "0.8", "--sim-set", "actuation.spring_nm_per_rad=80", "--sim-set", "foot_friction=1.0"]
+    assert cli.main(args) == 0
+    res = json.loads(capsys.readouterr().out)
+    sim = [tuple(x) for x in res["params"]["sim_overrides"]]
+    assert sim == [("foot_friction", 0.8), ("actuation.spring_nm_per_rad", 80), ("foot_friction", 1.0)]  # in order: the last wins
+    cell = selforg.Cell(preset="emergent", sim_overrides=tuple(sim)).sim_params()
+    assert cell.actuation.spring_nm_per_rad == 80 and cell.foot_friction == 1.0 and cell.foot_stiffness_n_m > 0
+    for bad, named in (("nofield=1", "'nofield'"), ("actuation.spring_nm_per_rad", "--sim-set = 'actuation.spring_nm_per_rad' is invalid"),
+                       ("actuation.spring_nm_per_rad=-5", "spring_nm_per_rad"), ("foot_friction=[1]", "must be a number")):
+        assert cli.main(["selforg", "--seeds", "1", "--seconds", "6", "--no-cache", "--sim-set", bad]) == 2
         assert named in capsys.readouterr().err
 
 

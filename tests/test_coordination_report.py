@@ -37,3 +37,13 @@ def test_design_and_sweep_numbers_are_read_from_their_tables(cells):
     sg = R.sweep_glue(sweep, s, True)
     assert sg["same_controller"] == ("identical", None) and sg["duty_by_mi"][0] == "0.80, 0.80 at MI 0.05, 0.1"
     assert sg["slow_verdict"] == ("beyond", None)  # the ripple is a sixth of a cycle from the tetrapod
+
+
+def test_the_mechanism_table_glue_reads_the_winner_tegotae_and_the_largest_control_share():
+    rows = {("Cruse's rules", 0.1): ("tripod", 1.0, 0.9, 3.5), ("additive Tegotae", 0.1): ("-", 0.6, 0.0, 20.0),
+            ("uncoupled control", 0.05): ("tetrapod", 0.2, 0.25, 9.0), ("uncoupled control", 0.1): ("-", 0.1, 0.1, 30.0)}
+    table = pd.DataFrame({k: dict(zip(("class", "locked", "in class", "convergence [cycles]"), v)) for k, v in rows.items()}).T
+    g = R.table_glue(table, (0.05, 0.1))
+    assert g["cruse_locked"] == (1.0, ".2f") and g["cruse_class"] == (0.9, ".2f") and g["cruse_class_name"] == ("tripod", None)
+    assert g["add_locked"] == (0.6, ".2f") and g["cruse_conv"] == (3.5, ".1f") and g["control_class"] == (0.25, ".2f")
+    assert R.table_glue(table, (0.1,))["control_class"] == (0.1, ".2f")

@@ -1,6 +1,8 @@
 """Chapter 12's slow end (experiments.slow_end), on synthetic seeds and predictions with known patterns: each
 number and sentence follows its inputs."""
 
+from dataclasses import replace
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -15,6 +17,7 @@ from medaextra.legs import LEGS
 
 WAVE = np.array(TEMPLATES["wave"])
 RIPPLE = np.array([1 / 6, 5 / 6, 0.5, 2 / 3, 1 / 3, 0.0])  # lags a third, partners half a cycle apart
+TETRAPOD = np.array(TEMPLATES["tetrapod"])
 
 
 def _view(phases, locked=True):
@@ -25,10 +28,10 @@ def _view(phases, locked=True):
                     duty=[0.8] * 6, direction="back-to-front", steps_per_cycle=[1.0] * 6, cycles=20, phases=[])
 
 
-def _seed(seed, commanded, measured, locked=True):
+def _seed(seed, commanded, measured, locked=True, contact=0.8):
     return SeedResult(seed=seed, commanded=_view(commanded, locked), measured=_view(measured, locked), speed_bl_s=0.4,
                       fell=False, heading_change_deg=5.0, alpha_final=[0.0] * 6, cost_of_transport=3.0, distance_m=1.0,
-                      cycle_starts=[], locked_variants={}, contact_duty_factor=[0.8] * 6,
+                      cycle_starts=[], locked_variants={}, contact_duty_factor=[contact] * 6,
                       commanded_duty_factor=[0.8] * 6, tcs=0.0)
 
 
@@ -48,13 +51,23 @@ def cells():
     return E.slow_cells(20.0)
 
 
-def test_the_three_cells_share_the_slow_mi_and_differ_in_one_thing_each(cells):
-    assert list(cells) == [E.WINNER, E.HALF, E.SHORT]
-    winner, half, short = (c.controller_params() for c in cells.values())
-    assert {winner.mi, half.mi, short.mi} == {E.SLOW_MI} and all(c.seconds == 20.0 for c in cells.values())
+def test_the_four_cells_share_the_slow_mi_and_differ_in_one_thing_each(cells):
+    assert list(cells) == [E.WINNER, E.HALF, E.SHORT, E.SOFT]
+    winner, half, short, soft = (c.controller_params() for c in cells.values())
+    assert {winner.mi, half.mi, short.mi, soft.mi} == {E.SLOW_MI} and all(c.seconds == 20.0 for c in cells.values())
     assert winner.coordination.antiphase_weight == 0.0 and half.coordination.antiphase_weight > 0
     assert half.coordination == short.coordination and short.swing_s == E.SHORT_SWING_S != half.swing_s
     assert dict(PARTNERS_HALF_A_CYCLE)["coordination.rule2_contra"] == 0.0
+    assert soft == winner  # the softer cell changes the body only: its joint springs, nothing else
+    stiff, softer = cells[E.WINNER].sim_params(), cells[E.SOFT].sim_params()
+    assert softer.actuation.spring_nm_per_rad == E.SOFT_SPRING_NM_PER_RAD < stiff.actuation.spring_nm_per_rad
+    assert replace(softer, actuation=stiff.actuation) == stiff and softer.actuation.mode == "spring"
+
+
+def test_the_softer_body_at_the_operating_mi_is_the_soft_cell_there():
+    fast = E.soft_fast_cell(0.1, 15.0)
+    assert fast.controller_params().mi == 0.1 and fast.seconds == 15.0
+    assert fast.sim_params() == E.slow_cells(15.0)[E.SOFT].sim_params()
 
 
 def test_the_swing_share_is_the_swing_over_the_cpg_period(cells):
@@ -73,13 +86,14 @@ def _results(cells, n=4):
     winner = [_seed(s, RIPPLE, RIPPLE, locked=s == 1) for s in range(1, n + 1)]
     half = [_seed(s, RIPPLE, RIPPLE) for s in range(1, n + 1)]
     short = [_seed(s, WAVE, _early(WAVE, "LF", 0.35)) for s in range(1, n + 1)]
-    return {k: SelforgResult(cells[k], seeds) for k, seeds in zip(cells, (winner, half, short))}
+    soft = [_seed(s, TETRAPOD, TETRAPOD + 0.01, contact=0.76 if s <= n - n // 4 else 0.72) for s in range(1, n + 1)]
+    return {k: SelforgResult(cells[k], seeds) for k, seeds in zip(cells, (winner, half, short, soft))}
 
 
 def test_the_table_reads_each_cell_three_ways_and_the_checks_follow_it(cells):
     results = _results(cells)
     predicted = {E.WINNER: _prediction(RIPPLE, 0.5), E.HALF: _prediction(RIPPLE + [0.02, 0, 0, 0, 0, 0], 0.9),
-                 E.SHORT: _prediction(WAVE + 0.01, 0.95)}
+                 E.SHORT: _prediction(WAVE + 0.01, 0.95), E.SOFT: _prediction(TETRAPOD, 0.8)}
     table = E.slow_table(predicted, results)
     assert list(table.index) == list(cells)
     assert table.loc[E.SHORT, "model: class"] == "wave" and table.loc[E.SHORT, "commanded: class"] == "wave"
@@ -112,3 +126,55 @@ def test_the_verdict_says_more_than_chance_when_the_intervals_part(cells):
     g = E.slow_glue(E.slow_table(predicted, results), predicted, E.ripple(results[E.HALF]), 12, 20.0)
     assert g["slow_lock_verdict"] == ("by more than chance", None)  # 1 of 12 against 12 of 12
     assert g["wave_model_d"] == ("-", None) and g["wave_basin"] == (0.0, ".2f")
+
+
+def test_the_softer_trade_reads_the_class_shares_at_both_ends_and_the_unloading(cells):
+    results = _results(cells, n=12)
+    table = E.slow_table({k: _prediction(TETRAPOD if k == E.SOFT else None, 0.8) for k in cells}, results)
+    assert table.loc[E.SOFT, "class"] == "tetrapod" and table.loc[E.SOFT, "in class"] == 1.0
+    assert table.loc[E.WINNER, "class"] != "tetrapod"  # the ripple: no share in the tetrapod class
+    tripod, few = {"class": "tripod", "in class": 1.0}, {"class": "tripod", "in class": 0.25}
+    off = {E.WINNER: np.full(6, 0.3), E.SOFT: np.array([0.1, 0.05, 0.1, 0.1, 0.05, 0.1])}
+    trade = E.softer_trade(table, off, few, tripod, 12)
+    assert trade["tetrapod"] and trade["slow_gain"] and trade["fast_loss"]
+    assert (trade["slow_soft"], trade["slow_stiff"], trade["fast_soft"], trade["fast_stiff"]) == (1.0, 0.0, 0.25, 1.0)
+    assert trade["unloaded_stiff"] == pytest.approx(0.3) and trade["unloaded_soft"] == pytest.approx(0.5 / 6)
+    assert not E.softer_trade(table, off, {"class": "wave", "in class": 1.0}, few, 12)["fast_loss"]  # no tripod: 0
+    assert not E.softer_trade(table, off, few, {"class": "tripod", "in class": 0.5}, 12)["fast_loss"]  # 3 vs 6 of 12
+    g = E.soft_glue(table, trade, target=0.8)
+    assert g["soft_target"] == ("The target, 0.8 of the seeds, is met", None)
+    assert g["soft_slow_verdict"] == g["soft_fast_verdict"] == ("by more than chance", None)
+    assert g["soft_spring"] == (E.SOFT_SPRING_NM_PER_RAD, "g") and g["stiff_spring"][0] > E.SOFT_SPRING_NM_PER_RAD
+    assert g["soft_model_class"] == ("tetrapod", None) and g["soft_model_d"][0] == pytest.approx(0.01)
+    assert g["soft_model_verdict"][0].startswith("within") and g["soft_unloaded_stiff"] == (0.3, ".2f")
+    short = E.soft_glue(table, {**trade, "slow_soft": 0.7, "slow_gain": False}, target=0.8)
+    assert short["soft_target"] == ("The target, 0.8 of the seeds, is missed by 0.10", None)
+    assert short["soft_slow_verdict"] == ("a difference the seeds do not tell from chance", None)
+    far = table.copy()
+    far.loc[E.SOFT, "model to body [cycles]"] = 0.13
+    assert E.soft_glue(far, trade, target=0.8)["soft_model_verdict"][0].endswith("a miss")
+
+
+class _Trace:
+    """What unloaded_in_stance reads of a walk: the time, the raw contact and the CPG signals."""
+
+    def __init__(self, t, contact):
+        self.t, self.contact, self.signals = t, contact, {"cpg": np.zeros((len(t), 6, 2))}
+
+
+def test_unloaded_in_stance_counts_off_ticks_in_the_commanded_stance_after_the_onset(cells, monkeypatch):
+    t = np.arange(100) * 0.1  # 0 .. 9.9 s
+    phase = np.tile(np.mod(np.arange(100) / 10.0, 1.0)[:, None], (1, 6))  # one step a second, every leg alike
+    contact = np.ones((100, 6), bool)
+    contact[:, 0] = False  # RF never in contact: off in all of its stance
+    contact[::2, 1] = False  # RM off every second tick
+    contact[:, 2] = phase[:, 2] >= 0.5  # RH in contact only in the second half of each step
+    contact[t <= 3.0, 3] = False  # LF off before the onset only: not counted
+    monkeypatch.setattr(E, "walk", lambda params, seconds, seed, sim: _Trace(t, contact))
+    monkeypatch.setattr(E, "step_phases", lambda cpg, network: phase)
+    duty = E.network_for(cells[E.SOFT].controller_params()).duty_factor
+    off = E.unloaded_in_stance(cells[E.SOFT], seed=1)
+    assert off.shape == (6,) and off[0] == 1.0 and off[3] == off[4] == off[5] == 0.0
+    assert off[1] == pytest.approx(0.5, abs=0.1)
+    counted = phase[(t > 3.0) & (phase[:, 2] < duty[2]), 2]  # RH's stance ticks after the onset
+    assert off[2] == pytest.approx(np.mean(counted < 0.5)) and 0.5 < off[2] < 0.7  # off in the first half of a step

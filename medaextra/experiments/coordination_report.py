@@ -62,3 +62,12 @@ def sweep_glue(sweep: dict, numbers: dict, same_controller: bool) -> dict:
             "slow_lag": (_text(slow["lags"] or []), None),
             "slow_verdict": ("beyond" if (slow["distance"] or 0) > CLASS_DISTANCE_MAX else "within", None),
             "duty_slow": (duty[0], ".2f"), "duty_fast": (duty[-1], ".2f")}
+
+
+def table_glue(table, mis) -> dict:
+    """The mechanism table's numbers chapter 12's text names: Cruse's rules' and additive Tegotae's at MI 0.1
+    (locked share, class share and name, convergence) and the uncoupled control's largest class share over ``mis``."""
+    win, add = table.loc[CRUSE], table.loc[("additive Tegotae", CRUSE[1])]
+    return {"cruse_locked": (win["locked"], ".2f"), "cruse_class": (win["in class"], ".2f"), "add_locked": (add["locked"], ".2f"),
+            "cruse_class_name": (win["class"], None), "cruse_conv": (win["convergence [cycles]"], ".1f"),
+            "control_class": (max(table.loc[("uncoupled control", mi), "in class"] for mi in mis), ".2f")}

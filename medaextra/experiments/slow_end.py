@@ -5,12 +5,16 @@ Three cells at :data:`SLOW_MI` on the same seeds (:func:`slow_cells`): the winne
 partners' excitation replaced by the half-cycle target
 (:data:`medaextra.control.presets.PARTNERS_HALF_A_CYCLE`), and that with a :data:`SHORT_SWING_S` swing, so
 that the commanded stance share reaches a wave's (a wave has a sixth of a cycle between lift-offs, so a leg
-may swing for at most a sixth). Each is read three ways (:func:`slow_table`): the reduced model's prediction
-(fitted to one of its walks), the commanded events and the measured footfalls. Where a foot unloads before
-its commanded lift-off, its measured phase is early (:func:`fore_lead`).
+may swing for at most a sixth). A fourth cell runs the winner on softer joint springs
+(:data:`SOFT_SPRING_NM_PER_RAD`), and :func:`soft_fast_cell` the same body at the operating MI, where the
+tripod should form. Each is read three ways (:func:`slow_table`): the reduced model's prediction (fitted
+to one of its walks), the commanded events and the measured footfalls. Where a foot unloads before its
+commanded lift-off, its measured phase is early (:func:`fore_lead`).
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -19,24 +23,114 @@ from medaextra.analysis.gait import CLASS_DISTANCE_MAX, classify
 from medaextra.analysis.phase_model import Prediction
 from medaextra.analysis.stats import shares_separated
 from medaextra.control.cpg import period
-from medaextra.experiments.coordination import fitted_cells, mechanism_cell, pattern_distance, phases_text, predictions
+from medaextra.control.networks import network_for
+from medaextra.experiments.coordination import (fitted_cells, mechanism_cell, pattern_distance, phases_text, predictions,
+                                                step_phases)
 from medaextra.experiments.results import SelforgResult
 from medaextra.experiments.selforg import Cell
 from medaextra.experiments.targets import pattern_report, template_error
+from medaextra.experiments.walk import walk
 from medaextra.legs import LEGS
+from medaextra.sim.physics import Actuation
+from medaextra.workers import run_parallel
 
 SLOW_MI: float = 0.04  # the slow end of chapter 12's sweep
 SHORT_SWING_S: float = 0.12  # the book's choice: a stance share of about 0.85 at SLOW_MI, above a wave's 5/6
+SOFT_SPRING_NM_PER_RAD: float = 80.0
+"""The softer joint spring (N m/rad on the 18 kg scene; the body's is
+:attr:`medaextra.sim.physics.Actuation.spring_nm_per_rad`), the book's choice from a scan of Cruse's rules at
+:data:`SLOW_MI` on 12 seeds x 20 s: springs of 60, 70, 80 and 90 put 0.42, 0.50, 0.67 and 0.42 of the seeds in
+the tetrapod class, 110, 140 and 200 at most 0.08 (each spring K: ``medaextra selforg --mechanism "Cruse's rules" --mi 0.04 --seeds 12
+--seconds 20 --sim-set actuation.spring_nm_per_rad=K``)."""
 WINNER, HALF, SHORT = "Cruse's rules", "partners half a cycle apart", f"the same, a {SHORT_SWING_S:g}-s swing"
+SOFT = f"Cruse's rules, {SOFT_SPRING_NM_PER_RAD:g}-N m/rad joints"
 FORE = [LEGS.index("RF"), LEGS.index("LF")]
+SOFTER: tuple = (("actuation.spring_nm_per_rad", SOFT_SPRING_NM_PER_RAD),)
+"""The SimParams change of the softer body (on top of the mechanisms' compliant feet)."""
+
+
+def _softer(cell: Cell) -> Cell:
+    return replace(cell, sim_overrides=tuple(cell.sim_overrides) + SOFTER)
 
 
 def slow_cells(seconds: float) -> dict[str, Cell]:
-    """The three cells at :data:`SLOW_MI`, walks of ``seconds``, by their row name."""
+    """The four cells at :data:`SLOW_MI`, walks of ``seconds``, by their row name."""
     half = "Cruse, partners half a cycle apart"
     return {WINNER: mechanism_cell("Cruse's rules", mi=SLOW_MI, seconds=seconds),
             HALF: mechanism_cell(half, mi=SLOW_MI, seconds=seconds),
-            SHORT: mechanism_cell(half, mi=SLOW_MI, seconds=seconds, overrides=(("swing_s", SHORT_SWING_S),))}
+            SHORT: mechanism_cell(half, mi=SLOW_MI, seconds=seconds, overrides=(("swing_s", SHORT_SWING_S),)),
+            SOFT: _softer(mechanism_cell("Cruse's rules", mi=SLOW_MI, seconds=seconds))}
+
+
+def soft_fast_cell(mi: float, seconds: float) -> Cell:
+    """The winner on the softer joints (:data:`SOFTER`) at MI ``mi``: what the softer body does where the tripod
+    should form."""
+    return _softer(mechanism_cell("Cruse's rules", mi=mi, seconds=seconds))
+
+
+def unloaded_in_stance(cell: Cell, seed: int, onset_s: float = 3.0) -> np.ndarray:
+    """Per leg, the share of the control ticks of its commanded stance (step phase below the network's
+    stance share) after ``onset_s`` in which its foot is measured out of contact (raw contact: the force
+    at or below the threshold, before any debouncing), on one walk of ``cell`` with ``seed``. Shape (6,)."""
+    params = cell.controller_params()
+    trace = walk(params, seconds=cell.seconds, seed=seed, sim=cell.sim_params())
+    network = network_for(params)
+    stance = step_phases(np.asarray(trace.signals["cpg"]), network) < network.duty_factor
+    off = ~np.asarray(trace.contact, bool) & stance & (trace.t > onset_s)[:, None]
+    return off.sum(axis=0) / (stance & (trace.t > onset_s)[:, None]).sum(axis=0)
+
+
+def _unloaded_item(item: tuple) -> np.ndarray:
+    return unloaded_in_stance(*item)
+
+
+def unloaded(seconds: float, seeds=(1, 2, 3), jobs: int | None = None) -> dict:
+    """:func:`unloaded_in_stance` of the winner and of the softer cell (:func:`slow_cells` of ``seconds``),
+    each the mean over ``seeds``, on ``jobs`` worker processes: ``{WINNER: (6,), SOFT: (6,)}``."""
+    cells = slow_cells(seconds)
+    items = [(cells[k], seed) for k in (WINNER, SOFT) for seed in seeds]
+    shares = np.array(run_parallel(_unloaded_item, items, jobs=jobs)).reshape(2, len(seeds), 6)
+    return {WINNER: shares[0].mean(axis=0), SOFT: shares[1].mean(axis=0)}
+
+
+def softer_trade(table: pd.DataFrame, off: dict, soft_fast: dict, stiff_fast: dict, n_seeds: int) -> dict:
+    """What the softer joints trade, from :func:`slow_table`, :func:`unloaded` ``off`` and two rows of the
+    mechanism table at the operating MI (``soft_fast``: :func:`soft_fast_cell`'s; ``stiff_fast``: the winner's
+    on the body's joints), each a dict with ``class`` and ``in class``. Returns ``slow_soft``, ``slow_stiff``
+    (the share of seeds in the tetrapod class at the slow end, softer and body's joints), ``fast_soft``,
+    ``fast_stiff`` (in the tripod class at the operating MI), ``slow_gain`` and ``fast_loss`` (the softer
+    body's share above, resp. below, the other's by more than chance over ``n_seeds`` seeds),
+    ``unloaded_soft``, ``unloaded_stiff`` (the mean over legs of ``off``) and ``tetrapod`` (the softer
+    cell's measured majority class is the tetrapod)."""
+    def share(row, cls):
+        return float(row["in class"]) if row["class"] == cls else 0.0
+
+    slow = {"soft": share(table.loc[SOFT], "tetrapod"), "stiff": share(table.loc[WINNER], "tetrapod")}
+    fast = {"soft": share(soft_fast, "tripod"), "stiff": share(stiff_fast, "tripod")}
+    return {"tetrapod": table.loc[SOFT, "class"] == "tetrapod",
+            "slow_gain": shares_separated(slow["stiff"], n_seeds, slow["soft"], n_seeds),
+            "fast_loss": shares_separated(fast["soft"], n_seeds, fast["stiff"], n_seeds),
+            "slow_soft": slow["soft"], "slow_stiff": slow["stiff"], "fast_soft": fast["soft"], "fast_stiff": fast["stiff"],
+            "unloaded_soft": float(np.mean(off[SOFT])), "unloaded_stiff": float(np.mean(off[WINNER]))}
+
+
+def soft_glue(table: pd.DataFrame, trade: dict, target: float) -> dict:
+    """What chapter 12's softer-joints paragraph names, for :func:`medaextra.notebook.glue_all`: the springs, the
+    :func:`softer_trade` shares with their verdicts, the softer cell's distance from the nearest template and
+    the model's (``soft_model_verdict``: within 0.1 cycle, :func:`model_within`, or a miss), and a sentence on
+    the class-share ``target``: met, or missed by how much."""
+    verdict = {True: "by more than chance", False: "a difference the seeds do not tell from chance"}
+    soft = table.loc[SOFT]
+    return {"soft_spring": (SOFT_SPRING_NM_PER_RAD, "g"), "stiff_spring": (Actuation().spring_nm_per_rad, "g"),
+            **{f"soft_{k}": _shown(trade[k]) for k in ("slow_soft", "slow_stiff", "fast_soft", "fast_stiff",
+                                                         "unloaded_soft", "unloaded_stiff")},
+            "soft_slow_verdict": (verdict[trade["slow_gain"]], None), "soft_fast_verdict": (verdict[trade["fast_loss"]], None),
+            "soft_d": _shown(soft["to nearest template [cycles]"]), "soft_model_class": (soft["model: class"], None),
+            "soft_model_basin": _shown(soft["model: main basin"]), "soft_model_d": _shown(soft["model to body [cycles]"]),
+            "soft_model_verdict": ("within the 0.1 cycle the book asks of it" if model_within(table, (SOFT,))
+                                   else "farther than the 0.1 cycle the book asks of it, a miss", None),
+            "soft_target": (f"The target, {target:g} of the seeds, is " + (
+                "met" if trade["slow_soft"] >= target else f"missed by {target - trade['slow_soft']:.2f}"), None)}
 
 
 def slow_end(runner, n_starts: int, jobs: int | None = None) -> tuple[dict, dict, pd.DataFrame]:
