@@ -65,7 +65,7 @@ def test_the_four_cells_share_the_slow_mi_and_differ_in_one_thing_each(cells):
 
 
 def test_the_softer_body_at_the_operating_mi_is_the_soft_cell_there():
-    fast = E.soft_fast_cell(0.1, 15.0)
+    fast = E.softer_cell(0.1, 15.0)
     assert fast.controller_params().mi == 0.1 and fast.seconds == 15.0
     assert fast.sim_params() == E.slow_cells(15.0)[E.SOFT].sim_params()
 

@@ -6,15 +6,13 @@ partners' excitation replaced by the half-cycle target
 (:data:`medaextra.control.presets.PARTNERS_HALF_A_CYCLE`), and that with a :data:`SHORT_SWING_S` swing, so
 that the commanded stance share reaches a wave's (a wave has a sixth of a cycle between lift-offs, so a leg
 may swing for at most a sixth). A fourth cell runs the winner on softer joint springs
-(:data:`SOFT_SPRING_NM_PER_RAD`), and :func:`soft_fast_cell` the same body at the operating MI, where the
+(:data:`SOFT_SPRING_NM_PER_RAD`), and :func:`softer_cell` the same body at the operating MI, where the
 tripod should form. Each is read three ways (:func:`slow_table`): the reduced model's prediction (fitted
 to one of its walks), the commanded events and the measured footfalls. Where a foot unloads before its
 commanded lift-off, its measured phase is early (:func:`fore_lead`).
 """
 
 from __future__ import annotations
-
-from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -49,9 +47,6 @@ SOFTER: tuple = (("actuation.spring_nm_per_rad", SOFT_SPRING_NM_PER_RAD),)
 """The SimParams change of the softer body (on top of the mechanisms' compliant feet)."""
 
 
-def _softer(cell: Cell) -> Cell:
-    return replace(cell, sim_overrides=tuple(cell.sim_overrides) + SOFTER)
-
 
 def slow_cells(seconds: float) -> dict[str, Cell]:
     """The four cells at :data:`SLOW_MI`, walks of ``seconds``, by their row name."""
@@ -59,13 +54,13 @@ def slow_cells(seconds: float) -> dict[str, Cell]:
     return {WINNER: mechanism_cell("Cruse's rules", mi=SLOW_MI, seconds=seconds),
             HALF: mechanism_cell(half, mi=SLOW_MI, seconds=seconds),
             SHORT: mechanism_cell(half, mi=SLOW_MI, seconds=seconds, overrides=(("swing_s", SHORT_SWING_S),)),
-            SOFT: _softer(mechanism_cell("Cruse's rules", mi=SLOW_MI, seconds=seconds))}
+            SOFT: softer_cell(SLOW_MI, seconds)}
 
 
-def soft_fast_cell(mi: float, seconds: float) -> Cell:
-    """The winner on the softer joints (:data:`SOFTER`) at MI ``mi``: what the softer body does where the tripod
-    should form."""
-    return _softer(mechanism_cell("Cruse's rules", mi=mi, seconds=seconds))
+def softer_cell(mi: float, seconds: float) -> Cell:
+    """The winner on the softer joints (:data:`SOFTER`) at MI ``mi``: :data:`SOFT` at :data:`SLOW_MI`, and at the
+    operating MI what the softer body does where the tripod should form."""
+    return mechanism_cell("Cruse's rules", mi=mi, seconds=seconds, sim_overrides=SOFTER)
 
 
 def unloaded_in_stance(cell: Cell, seed: int, onset_s: float = 3.0) -> np.ndarray:
@@ -75,9 +70,8 @@ def unloaded_in_stance(cell: Cell, seed: int, onset_s: float = 3.0) -> np.ndarra
     params = cell.controller_params()
     trace = walk(params, seconds=cell.seconds, seed=seed, sim=cell.sim_params())
     network = network_for(params)
-    stance = step_phases(np.asarray(trace.signals["cpg"]), network) < network.duty_factor
-    off = ~np.asarray(trace.contact, bool) & stance & (trace.t > onset_s)[:, None]
-    return off.sum(axis=0) / (stance & (trace.t > onset_s)[:, None]).sum(axis=0)
+    counted = (step_phases(np.asarray(trace.signals["cpg"]), network) < network.duty_factor) & (trace.t > onset_s)[:, None]
+    return (counted & ~np.asarray(trace.contact, bool)).sum(axis=0) / counted.sum(axis=0)
 
 
 def _unloaded_item(item: tuple) -> np.ndarray:
@@ -95,7 +89,7 @@ def unloaded(seconds: float, seeds=(1, 2, 3), jobs: int | None = None) -> dict:
 
 def softer_trade(table: pd.DataFrame, off: dict, soft_fast: dict, stiff_fast: dict, n_seeds: int) -> dict:
     """What the softer joints trade, from :func:`slow_table`, :func:`unloaded` ``off`` and two rows of the
-    mechanism table at the operating MI (``soft_fast``: :func:`soft_fast_cell`'s; ``stiff_fast``: the winner's
+    mechanism table at the operating MI (``soft_fast``: :func:`softer_cell`'s; ``stiff_fast``: the winner's
     on the body's joints), each a dict with ``class`` and ``in class``. Returns ``slow_soft``, ``slow_stiff``
     (the share of seeds in the tetrapod class at the slow end, softer and body's joints), ``fast_soft``,
     ``fast_stiff`` (in the tripod class at the operating MI), ``slow_gain`` and ``fast_loss`` (the softer
