@@ -47,3 +47,23 @@ def test_the_mechanism_table_glue_reads_the_winner_tegotae_and_the_largest_contr
     assert g["cruse_locked"] == (1.0, ".2f") and g["cruse_class"] == (0.9, ".2f") and g["cruse_class_name"] == ("tripod", None)
     assert g["add_locked"] == (0.6, ".2f") and g["cruse_conv"] == (3.5, ".1f") and g["control_class"] == (0.25, ".2f")
     assert R.table_glue(table, (0.1,))["control_class"] == (0.1, ".2f")
+
+
+def test_the_hold_glue_names_the_smallest_holding_and_largest_cycling_drive_and_the_span():
+    nan = np.nan
+    holds = pd.DataFrame([[nan] * 6, [nan] * 6, [0.9, nan, 0.92, 0.91, 0.9, 0.93], [0.88] * 6],
+                         index=[0.05, 0.1, 0.15, 0.2], columns=["RF", "RM", "RH", "LF", "LM", "LH"])
+    n = R.hold_numbers(holds)
+    assert n == {"holding": 0.2, "cycling": 0.1}  # 0.15 holds some legs only: neither
+    params = type("P", (), {"mi": 0.1, "alpha": 0.03})()
+    glue = R.hold_glue(holds, n, 0.07, params)
+    assert glue["hold_span"] == ("0.88-0.93", None) and glue["peak_drive"] == (0.07, ".3f")
+    assert glue["hold_drive"] == (0.2, "g") and glue["cycle_drive"] == (0.1, "g") and glue["mi_op"] == (0.1, "g")
+
+
+def test_the_weightings_are_chapter_10_s_and_the_normalised_one_and_the_pulse_glue_reads_each_mechanism():
+    w = R.weightings()
+    assert list(w) == ["chapter 10 (0.7 / 0.1 / 0.2)", "normalised, back to front"]
+    assert all(m.shape == (6, 6) for m in w.values()) and np.allclose(w["normalised, back to front"].sum(axis=1), 1.0)
+    glue = R.pulse_glue({"additive Tegotae": 0.01, "Tegotae on the phase": 0.3, "Cruse's rules": 0.0})
+    assert glue == {"add_max": (0.01, ".3f"), "teg_max": (0.3, ".2f"), "cruse_max": (0.0, ".3f")}

@@ -7,7 +7,11 @@ chapter keeps its claims, on the numbers the ``*_numbers`` functions return.
 
 from __future__ import annotations
 
+import numpy as np
+
 from medaextra.analysis.gait import CLASS_DISTANCE_MAX
+from medaextra.control.coordination import CoordinationParams
+from medaextra.control.feedback import FeedbackParams
 from medaextra.experiments.coordination import model_misses
 from medaextra.experiments.study import locked_share
 from medaextra.experiments.targets import majority_text, mean_duty, pattern_report, template_error
@@ -19,6 +23,35 @@ CRUSE: tuple = ("Cruse's rules", 0.1)
 
 def _text(values, fmt: str = ".2f", sep: str = ", ") -> str:
     return sep.join(format(v, fmt) for v in values)
+
+
+def hold_numbers(holds) -> dict:
+    """From :func:`~medaextra.experiments.coordination.hold_table` ``holds``: ``holding``, the smallest drive at
+    which some leg's unit holds, and ``cycling``, the largest at which every leg's keeps cycling."""
+    return {"holding": holds.dropna().index.min(), "cycling": holds[holds.isna().all(axis=1)].index.max()}
+
+
+def hold_glue(holds, numbers: dict, peak: float, params) -> dict:
+    """The hold section's numbers as the prose names them: the operating point's ``peak`` own-load drive, the
+    :func:`hold_numbers`, the span of the hold shares, and the preset ``params``' MI and alpha."""
+    shares = holds.to_numpy()
+    return {"peak_drive": (peak, ".3f"), "hold_drive": (numbers["holding"], "g"), "cycle_drive": (numbers["cycling"], "g"),
+            "mi_op": (params.mi, "g"), "alpha": (params.alpha, "g"),
+            "hold_span": (_text([np.nanmin(shares), np.nanmax(shares)], sep="-"), None)}
+
+
+def weightings() -> dict:
+    """The neighbour weightings chapter 12 compares (name -> (6, 6) weights, for
+    :func:`~medaextra.experiments.coordination.neighbour_input`): chapter 10's and the normalised back-to-front."""
+    return {"chapter 10 (0.7 / 0.1 / 0.2)": FeedbackParams().weights(),
+            "normalised, back to front": CoordinationParams(weighting="back-to-front").weights()}
+
+
+def pulse_glue(in_stance: dict) -> dict:
+    """The largest phase change a pulse in stance gives, per mechanism (``in_stance``: name -> cycles), as
+    the prose names them."""
+    return {"add_max": (in_stance["additive Tegotae"], ".3f"), "teg_max": (in_stance["Tegotae on the phase"], ".2f"),
+            "cruse_max": (in_stance["Cruse's rules"], ".3f")}
 
 
 def design_numbers(compare, noisy: dict, clean: dict, body: dict, mis, slow_mi: float = 0.05) -> dict:

@@ -1,0 +1,115 @@
+"""Joint springs that stiffen with speed: chapter 12's winner (Cruse's rules) on a joint spring that follows
+the CPG's MI.
+
+At the slow end the winner forms a tetrapod only on soft joints
+(:data:`medaextra.experiments.slow_end.SOFT_SPRING_NM_PER_RAD`), while its tripod at the operating MI holds
+on stiff ones. :data:`SPRING_SCHEDULE` joins the two: a spring per MI, interpolated linearly between knots
+(:func:`scheduled_spring`). Its cells (:func:`scheduled_cell`) are the winner's mechanism cells with that
+one :class:`~medaextra.sim.physics.SimParams` change, so each MI of a sweep reruns from the command line as
+``medaextra selforg --mechanism "Cruse's rules" --mi MI --sim-set actuation.spring_nm_per_rad=K``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from medaextra.experiments.coordination import mechanism_cell, mechanism_row
+from medaextra.experiments.selforg import Cell
+from medaextra.experiments.targets import SPEED_CLASS_SHARE, class_fraction, mean_duty
+from medaextra.sim.physics import Actuation
+from medaextra.validation import invalid, is_real
+
+SPRING_SCHEDULE: tuple[tuple[float, float], ...] = ((0.065, 80.0), (0.1, 145.0), (0.13, 320.0))
+"""(MI, joint spring in N m/rad) knots, the book's choice from scans of Cruse's rules on 20 seeds x 20 s, the
+share of seeds in the class named (``medaextra selforg --mechanism "Cruse's rules" --mi MI --seeds 20
+--seconds 20 --sim-set actuation.spring_nm_per_rad=K``): at MI 0.04 and 0.05 a spring of 80 gives the
+tetrapod in 0.70 and 0.80 (the body's 200 none at MI 0.04, 12 seeds); at MI 0.065 80 gives the tripod in
+0.65; at MI 0.08 the schedule's 107.9 the tripod in 0.75 (140 in 0.15); at MI 0.1 145 the tripod in 1.00
+(median TCS 0.75; the body's 200 also 1.00, TCS 0.68); at MI 0.13 320 the tripod in 0.75 (TCS 0.80), where
+200, 260 (15-s walks), 400 and 500 give 0.60, 0.70, 0.00 and 0.00. Soft up to the first knot, then stiffer
+with every step of MI, constant past the last knot."""
+SPRING = "actuation.spring_nm_per_rad"
+
+
+def scheduled_spring(mi: float, schedule: tuple[tuple[float, float], ...] = SPRING_SCHEDULE) -> float:
+    """The joint spring (N m/rad) of ``schedule`` at MI ``mi``: linear between the knots, the first knot's spring
+    below it and the last's above it. Knots: (MI, spring) pairs, MIs strictly rising, springs positive and
+    at most a rigid joint's (:class:`~medaextra.sim.physics.Actuation`'s bound)."""
+    mis, springs = _checked(schedule)
+    if not (is_real(mi) and math.isfinite(float(mi)) and mi > 0):
+        raise invalid("scheduled_spring", "mi", mi, "a positive finite number")
+    return float(np.interp(float(mi), mis, springs))
+
+
+def _checked(schedule) -> tuple[list[float], list[float]]:
+    try:
+        mis, springs = [float(m) for m, _ in schedule], [float(k) for _, k in schedule]
+    except (TypeError, ValueError):
+        raise invalid("scheduled_spring", "schedule", schedule, "(MI, N m/rad) pairs of numbers") from None
+    if not mis or any(b <= a for a, b in zip(mis, mis[1:])) or not all(math.isfinite(m) and m > 0 for m in mis):
+        raise invalid("scheduled_spring", "schedule", schedule, "at least one knot, its MIs positive and strictly rising")
+    if not all(0.0 < k <= 1e5 for k in springs):
+        raise invalid("scheduled_spring", "schedule", schedule, "springs above 0 and at most 1e5 N m/rad")
+    return mis, springs
+
+
+def scheduled_cell(mi: float, seconds: float, schedule: tuple[tuple[float, float], ...] = SPRING_SCHEDULE) -> Cell:
+    """The winner (the mechanism "Cruse's rules") at MI ``mi`` on walks of ``seconds``, its joint spring
+    :func:`scheduled_spring` of ``mi``."""
+    return mechanism_cell("Cruse's rules", mi=mi, seconds=seconds,
+                          sim_overrides=((SPRING, scheduled_spring(mi, schedule)),))
+
+
+SHOWN: tuple[str, ...] = ("spring [N m/rad]", "locked", "class", "in class", "convergence [cycles]", "TCS", "duty",
+                          "speed [BL/s]", "straight")
+"""The columns of :func:`schedule_table`."""
+
+
+def schedule_table(sweep: dict) -> pd.DataFrame:
+    """The scheduled sweep (``sweep``: MI -> result of :func:`scheduled_cell`, in MI order), one row per MI
+    (labelled as the text writes it, ``"0.065"``): the spring and the mechanism table's columns
+    (:func:`~medaextra.experiments.coordination.mechanism_row`) named in :data:`SHOWN`."""
+    rows = {mi: {"spring [N m/rad]": _spring_of(r.params), **mechanism_row(r)} for mi, r in sweep.items()}
+    frame = pd.DataFrame.from_dict(rows, orient="index")[list(SHOWN)]
+    frame.index = pd.Index([f"{mi:g}" for mi in frame.index], name="MI")  # as the text writes them, also as columns
+    return frame
+
+
+def _spring_of(cell: Cell) -> float:
+    return float(cell.sim_params().actuation.spring_nm_per_rad)
+
+
+def schedule_numbers(sweep: dict, fixed: dict, operating_mi: float, target: float = SPEED_CLASS_SHARE) -> dict:
+    """What chapter 12 claims of the scheduled sweep (``sweep``: MI -> result; ``fixed``: the same on the body's
+    springs, its fastest MI the sweep's): ``slow`` (the share of seeds in the tetrapod or wave class at the
+    slowest MI), ``fast`` (in the tripod class at the fastest; ``fixed_fast`` the same on the body's springs),
+    ``operating`` (in the tripod at ``operating_mi``), ``duty`` (the measured stance share per MI), the
+    majority classes at both ends (``slow_class``, ``fast_class``) and each end's distance to ``target``
+    (``slow_gap``, ``fast_gap``: 0 when met)."""
+    mis = sorted(sweep)
+    slow, fast = sweep[mis[0]], sweep[mis[-1]]
+    shares = {"slow": class_fraction(slow, ("tetrapod", "wave")), "fast": class_fraction(fast, "tripod"),
+              "operating": class_fraction(sweep[operating_mi], "tripod"),
+              "fixed_fast": class_fraction(fixed[mis[-1]], "tripod")}
+    return {**shares, "duty": [mean_duty(sweep[mi]) for mi in mis],
+            "slow_class": slow.agreement("measured").majority_class, "fast_class": fast.agreement("measured").majority_class,
+            "slow_gap": max(0.0, target - shares["slow"]), "fast_gap": max(0.0, target - shares["fast"])}
+
+
+def schedule_glue(numbers: dict, target: float = SPEED_CLASS_SHARE) -> dict:
+    """:func:`schedule_numbers` as chapter 12's text names them, for :func:`medaextra.notebook.glue_all`, with the
+    knots and the body's spring."""
+    def verdict(gap):
+        return "met" if gap == 0 else f"missed by {gap:.2f}"
+
+    return {"sched_knots": (", ".join(f"{k:g} at MI {m:g}" for m, k in SPRING_SCHEDULE), None),
+            "sched_body": (Actuation().spring_nm_per_rad, "g"),
+            "sched_slow": (numbers["slow"], ".2f"), "sched_fast": (numbers["fast"], ".2f"),
+            "sched_op": (numbers["operating"], ".2f"), "sched_fixed_fast": (numbers["fixed_fast"], ".2f"), "sched_slow_class": (numbers["slow_class"] or "none", None),
+            "sched_fast_class": (numbers["fast_class"] or "none", None),
+            "sched_duty_slow": (numbers["duty"][0], ".2f"), "sched_duty_fast": (numbers["duty"][-1], ".2f"),
+            "sched_target": (f"{target:g} of the seeds: at the slow end {verdict(numbers['slow_gap'])}, at the fast end "
+                             f"{verdict(numbers['fast_gap'])}", None)}

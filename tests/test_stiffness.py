@@ -1,0 +1,94 @@
+"""Joint springs that stiffen with speed (experiments.stiffness): the schedule's interpolation and its checks,
+its cells, and the numbers chapter 12 reads from a sweep, on synthetic seeds with known classes."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from medaextra.analysis.gait import TEMPLATES
+from medaextra.experiments import slow_end as E
+from medaextra.experiments import stiffness as K
+from medaextra.experiments.coordination import mechanism_cell
+from medaextra.experiments.results import SelforgResult
+from medaextra.sim.physics import Actuation
+from tests.test_slow_end import _seed
+
+TRIPOD, TETRAPOD, WAVE = (np.array(TEMPLATES[c]) for c in ("tripod", "tetrapod", "wave"))
+KNOTS = ((0.05, 100.0), (0.1, 200.0), (0.15, 400.0))
+
+
+def test_the_spring_is_each_knot_s_at_its_mi_linear_between_and_constant_beyond():
+    for mi, k in KNOTS:
+        assert K.scheduled_spring(mi, KNOTS) == k
+    assert K.scheduled_spring(0.075, KNOTS) == pytest.approx(150.0)
+    assert K.scheduled_spring(0.125, KNOTS) == pytest.approx(300.0)
+    assert K.scheduled_spring(0.01, KNOTS) == 100.0 and K.scheduled_spring(0.5, KNOTS) == 400.0
+    assert K.scheduled_spring(np.float32(0.1), ((0.1, 150.0),)) == 150.0  # one knot: one spring everywhere
+    springs = [K.scheduled_spring(mi) for mi in np.linspace(0.02, 0.2, 50)]
+    assert np.all(np.diff(springs) >= 0)  # the book's schedule stiffens with speed, never softens
+
+
+def test_the_book_s_schedule_is_soft_at_the_slow_end_and_stiffer_than_the_body_at_the_fast_end():
+    assert K.scheduled_spring(E.SLOW_MI) == E.SOFT_SPRING_NM_PER_RAD
+    assert K.scheduled_spring(K.SPRING_SCHEDULE[-1][0]) > Actuation().spring_nm_per_rad
+    # at the slow MI the scheduled cell is the slow end's softer cell, so a sweep reuses its seeds
+    assert K.scheduled_cell(E.SLOW_MI, 20.0) == E.slow_cells(20.0)[E.SOFT]
+
+
+def test_a_scheduled_cell_is_the_winner_with_only_its_joint_spring_changed():
+    cell, winner = K.scheduled_cell(0.1, 15.0), mechanism_cell("Cruse's rules", mi=0.1, seconds=15.0)
+    assert cell.controller_params() == winner.controller_params() and cell.seconds == 15.0
+    sim, body = cell.sim_params(), winner.sim_params()
+    assert sim.actuation.spring_nm_per_rad == K.scheduled_spring(0.1) != body.actuation.spring_nm_per_rad
+    assert replace(sim, actuation=body.actuation) == body
+    assert K.scheduled_cell(0.1, 15.0, KNOTS).sim_params().actuation.spring_nm_per_rad == 200.0
+
+
+@pytest.mark.parametrize("schedule, words", [
+    ((), "at least one knot"), (((0.1, 100.0), (0.1, 200.0)), "strictly rising"), (((0.1, 100.0), (0.05, 200.0)), "strictly rising"),
+    (((0.1, -5.0),), "springs above 0"), (((0.1, 2e5),), "at most 1e5"), (((0.1, "stiff"),), "pairs of numbers"),
+    (((float("nan"), 100.0),), "strictly rising"), ((0.1, 100.0), "pairs of numbers")])
+def test_a_bad_schedule_is_refused_naming_it(schedule, words):
+    with pytest.raises(ValueError, match="scheduled_spring.schedule") as err:
+        K.scheduled_spring(0.1, schedule)
+    assert words in str(err.value)
+
+
+@pytest.mark.parametrize("mi", [0.0, -0.1, float("nan"), float("inf"), "0.1", True])
+def test_a_bad_mi_is_refused_naming_it(mi):
+    with pytest.raises(ValueError, match="scheduled_spring.mi"):
+        K.scheduled_spring(mi)
+
+
+def _result(mi, patterns, contact=0.6):
+    return SelforgResult(K.scheduled_cell(mi, 8.0, KNOTS), [_seed(i + 1, p, p, contact=contact) for i, p in enumerate(patterns)])
+
+
+@pytest.fixture(scope="module")
+def sweep():
+    return {0.05: _result(0.05, [TETRAPOD, TETRAPOD, TETRAPOD, TRIPOD + 0.2], contact=0.7),
+            0.1: _result(0.1, [TRIPOD] * 4, contact=0.6), 0.15: _result(0.15, [TRIPOD, TRIPOD, TRIPOD, WAVE], contact=0.55)}
+
+
+def test_the_numbers_are_the_class_shares_at_both_ends_and_their_distance_to_the_target(sweep):
+    fixed = {0.15: _result(0.15, [TRIPOD, WAVE, WAVE, WAVE])}
+    n = K.schedule_numbers(sweep, fixed, operating_mi=0.1, target=0.8)
+    assert n["slow"] == 0.75 and n["fast"] == 0.75 and n["operating"] == 1.0 and n["fixed_fast"] == 0.25
+    assert n["slow_class"] == "tetrapod" and n["fast_class"] == "tripod"
+    assert n["slow_gap"] == pytest.approx(0.05) and n["fast_gap"] == pytest.approx(0.05)
+    assert n["duty"] == pytest.approx([0.7, 0.6, 0.55])
+    met = K.schedule_numbers(sweep, fixed, operating_mi=0.1, target=0.75)
+    assert met["slow_gap"] == 0.0 == met["fast_gap"]
+    glue = K.schedule_glue(n, target=0.8)
+    assert glue["sched_target"][0] == "0.8 of the seeds: at the slow end missed by 0.05, at the fast end missed by 0.05"
+    assert K.schedule_glue(met, target=0.75)["sched_target"][0].endswith("slow end met, at the fast end met")
+    assert glue["sched_slow_class"] == ("tetrapod", None) and glue["sched_body"] == (200.0, "g")
+    assert glue["sched_fixed_fast"] == (0.25, ".2f") and glue["sched_knots"][0].startswith("80 at MI 0.065, ")
+
+
+def test_the_table_has_one_row_per_mi_with_its_spring(sweep):
+    table = K.schedule_table(sweep)
+    assert list(table.index) == ["0.05", "0.1", "0.15"] and table.index.name == "MI" and tuple(table.columns) == K.SHOWN
+    assert list(table["spring [N m/rad]"]) == [100.0, 200.0, 400.0]
+    assert list(table["class"]) == ["tetrapod", "tripod", "tripod"] and table.loc["0.1", "in class"] == 1.0
