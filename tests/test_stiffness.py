@@ -48,7 +48,8 @@ def test_a_scheduled_cell_is_the_winner_with_only_its_joint_spring_changed():
 @pytest.mark.parametrize("schedule, words", [
     ((), "at least one knot"), (((0.1, 100.0), (0.1, 200.0)), "strictly rising"), (((0.1, 100.0), (0.05, 200.0)), "strictly rising"),
     (((0.1, -5.0),), "springs above 0"), (((0.1, 2e5),), "at most 1e5"), (((0.1, "stiff"),), "pairs of numbers"),
-    (((float("nan"), 100.0),), "strictly rising"), ((0.1, 100.0), "pairs of numbers")])
+    (((float("nan"), 100.0),), "strictly rising"), ((0.1, 100.0), "pairs of numbers"), ((("0.1", 100.0),), "pairs of numbers"),
+    (((0.1, 100.0, 3.0),), "pairs of numbers"), (None, "pairs of numbers")])
 def test_a_bad_schedule_is_refused_naming_it(schedule, words):
     with pytest.raises(ValueError, match="scheduled_spring.schedule") as err:
         K.scheduled_spring(0.1, schedule)
@@ -83,7 +84,8 @@ def test_the_numbers_are_the_class_shares_at_both_ends_and_their_distance_to_the
     glue = K.schedule_glue(n, target=0.8)
     assert glue["sched_target"][0] == "0.8 of the seeds: at the slow end missed by 0.05, at the fast end missed by 0.05"
     assert K.schedule_glue(met, target=0.75)["sched_target"][0].endswith("slow end met, at the fast end met")
-    assert glue["sched_slow_class"] == ("tetrapod", None) and glue["sched_body"] == (200.0, "g")
+    assert glue["sched_slow_class"] == ("the tetrapod", None) and glue["sched_body"] == (200.0, "g")
+    assert K.schedule_glue({**n, "fast_class": None})["sched_fast_class"] == ("no canonical class", None)
     assert glue["sched_fixed_fast"] == (0.25, ".2f") and glue["sched_knots"][0].startswith("80 at MI 0.065, ")
 
 

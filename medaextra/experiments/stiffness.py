@@ -46,9 +46,12 @@ def scheduled_spring(mi: float, schedule: tuple[tuple[float, float], ...] = SPRI
 
 def _checked(schedule) -> tuple[list[float], list[float]]:
     try:
-        mis, springs = [float(m) for m, _ in schedule], [float(k) for _, k in schedule]
+        pairs = [(m, k) for m, k in schedule]
     except (TypeError, ValueError):
-        raise invalid("scheduled_spring", "schedule", schedule, "(MI, N m/rad) pairs of numbers") from None
+        pairs = None
+    if pairs is None or not all(is_real(m) and is_real(k) for m, k in pairs):
+        raise invalid("scheduled_spring", "schedule", schedule, "(MI, N m/rad) pairs of numbers")
+    mis, springs = [float(m) for m, _ in pairs], [float(k) for _, k in pairs]
     if not mis or any(b <= a for a, b in zip(mis, mis[1:])) or not all(math.isfinite(m) and m > 0 for m in mis):
         raise invalid("scheduled_spring", "schedule", schedule, "at least one knot, its MIs positive and strictly rising")
     if not all(0.0 < k <= 1e5 for k in springs):
@@ -101,15 +104,19 @@ def schedule_numbers(sweep: dict, fixed: dict, operating_mi: float, target: floa
 
 def schedule_glue(numbers: dict, target: float = SPEED_CLASS_SHARE) -> dict:
     """:func:`schedule_numbers` as chapter 12's text names them, for :func:`medaextra.notebook.glue_all`, with the
-    knots and the body's spring."""
+    knots and the body's spring (a class as "the tetrapod", or "no canonical class")."""
     def verdict(gap):
         return "met" if gap == 0 else f"missed by {gap:.2f}"
 
     return {"sched_knots": (", ".join(f"{k:g} at MI {m:g}" for m, k in SPRING_SCHEDULE), None),
             "sched_body": (Actuation().spring_nm_per_rad, "g"),
             "sched_slow": (numbers["slow"], ".2f"), "sched_fast": (numbers["fast"], ".2f"),
-            "sched_op": (numbers["operating"], ".2f"), "sched_fixed_fast": (numbers["fixed_fast"], ".2f"), "sched_slow_class": (numbers["slow_class"] or "none", None),
-            "sched_fast_class": (numbers["fast_class"] or "none", None),
+            "sched_op": (numbers["operating"], ".2f"), "sched_fixed_fast": (numbers["fixed_fast"], ".2f"),
+            "sched_slow_class": (_named(numbers["slow_class"]), None), "sched_fast_class": (_named(numbers["fast_class"]), None),
             "sched_duty_slow": (numbers["duty"][0], ".2f"), "sched_duty_fast": (numbers["duty"][-1], ".2f"),
             "sched_target": (f"{target:g} of the seeds: at the slow end {verdict(numbers['slow_gap'])}, at the fast end "
                              f"{verdict(numbers['fast_gap'])}", None)}
+
+
+def _named(gait_class: str | None) -> str:
+    return f"the {gait_class}" if gait_class else "no canonical class"
