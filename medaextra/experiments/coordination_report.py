@@ -1,5 +1,6 @@
-"""Chapter 12's numbers and sentences: what its model-design and winner sections glue (the cells, tables and
-the model are :mod:`medaextra.experiments.coordination`; the slow end :mod:`medaextra.experiments.slow_end`).
+"""Chapter 12's numbers and sentences: what its diagnosis, model-design and winner sections glue (the cells,
+tables and the model are :mod:`medaextra.experiments.coordination`; the slow end
+:mod:`medaextra.experiments.slow_end`; the scheduled springs :mod:`medaextra.experiments.stiffness`).
 
 Each ``*_glue`` function returns ``{name: (value, format)}`` for :func:`medaextra.notebook.glue_all`; the
 chapter keeps its claims, on the numbers the ``*_numbers`` functions return.
