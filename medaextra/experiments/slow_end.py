@@ -43,7 +43,9 @@ the tetrapod class, 110, 140 and 200 at most 0.08 (each spring K: ``medaextra se
 WINNER, HALF, SHORT = "Cruse's rules", "partners half a cycle apart", f"the same, a {SHORT_SWING_S:g}-s swing"
 SOFT = f"Cruse's rules, {SOFT_SPRING_NM_PER_RAD:g}-N m/rad joints"
 FORE = [LEGS.index("RF"), LEGS.index("LF")]
-SOFTER: tuple = (("actuation.spring_nm_per_rad", SOFT_SPRING_NM_PER_RAD),)
+SPRING_FIELD: str = "actuation.spring_nm_per_rad"
+"""The SimParams field of the joint spring, N m/rad (``--sim-set`` spells it so)."""
+SOFTER: tuple = ((SPRING_FIELD, SOFT_SPRING_NM_PER_RAD),)
 """The SimParams change of the softer body (on top of the mechanisms' compliant feet)."""
 
 
@@ -57,10 +59,16 @@ def slow_cells(seconds: float) -> dict[str, Cell]:
             SOFT: softer_cell(SLOW_MI, seconds)}
 
 
+def on_springs(mi: float, seconds: float, spring: float) -> Cell:
+    """The winner (the mechanism "Cruse's rules") at MI ``mi`` on walks of ``seconds``, its joint spring
+    ``spring`` N m/rad (:data:`SPRING_FIELD`), every other setting the mechanism's."""
+    return mechanism_cell("Cruse's rules", mi=mi, seconds=seconds, sim_overrides=((SPRING_FIELD, spring),))
+
+
 def softer_cell(mi: float, seconds: float) -> Cell:
     """The winner on the softer joints (:data:`SOFTER`) at MI ``mi``: :data:`SOFT` at :data:`SLOW_MI`, and at the
     operating MI what the softer body does where the tripod should form."""
-    return mechanism_cell("Cruse's rules", mi=mi, seconds=seconds, sim_overrides=SOFTER)
+    return on_springs(mi, seconds, SOFT_SPRING_NM_PER_RAD)
 
 
 def unloaded_in_stance(cell: Cell, seed: int, onset_s: float = 3.0) -> np.ndarray:

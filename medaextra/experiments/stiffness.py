@@ -16,8 +16,9 @@ import math
 import numpy as np
 import pandas as pd
 
-from medaextra.experiments.coordination import mechanism_cell, mechanism_row
+from medaextra.experiments.coordination import mechanism_row
 from medaextra.experiments.selforg import Cell
+from medaextra.experiments.slow_end import on_springs
 from medaextra.experiments.targets import SPEED_CLASS_SHARE, class_fraction, mean_duty
 from medaextra.sim.physics import Actuation
 from medaextra.validation import invalid, is_real
@@ -31,7 +32,6 @@ tetrapod in 0.70 and 0.80 (the body's 200 none at MI 0.04, 12 seeds); at MI 0.06
 (median TCS 0.75; the body's 200 also 1.00, TCS 0.68); at MI 0.13 320 the tripod in 0.75 (TCS 0.80), where
 200, 260 (15-s walks), 400 and 500 give 0.60, 0.70, 0.00 and 0.00. Soft up to the first knot, then stiffer
 with every step of MI, constant past the last knot."""
-SPRING = "actuation.spring_nm_per_rad"
 
 
 def scheduled_spring(mi: float, schedule: tuple[tuple[float, float], ...] = SPRING_SCHEDULE) -> float:
@@ -62,8 +62,7 @@ def _checked(schedule) -> tuple[list[float], list[float]]:
 def scheduled_cell(mi: float, seconds: float, schedule: tuple[tuple[float, float], ...] = SPRING_SCHEDULE) -> Cell:
     """The winner (the mechanism "Cruse's rules") at MI ``mi`` on walks of ``seconds``, its joint spring
     :func:`scheduled_spring` of ``mi``."""
-    return mechanism_cell("Cruse's rules", mi=mi, seconds=seconds,
-                          sim_overrides=((SPRING, scheduled_spring(mi, schedule)),))
+    return on_springs(mi, seconds, scheduled_spring(mi, schedule))
 
 
 SHOWN: tuple[str, ...] = ("spring [N m/rad]", "locked", "class", "in class", "convergence [cycles]", "TCS", "duty",
