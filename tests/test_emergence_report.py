@@ -5,6 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from medaextra.analysis import gait, stats
 from medaextra.control.learning import BudgetParams
 from medaextra.experiments import emergence as E
 from medaextra.experiments import emergence_report as R
@@ -61,8 +62,9 @@ def test_duties_classes_and_their_glue():
     np.testing.assert_allclose(measured.mean(axis=1), [0.7, 0.6, 0.5])
     classes = {mi: E.class_share(em[mi]) for mi in E.CLASS_MIS}
     assert R.class_count(classes, 0.8) == 1 and R.class_count(classes, 0.95) == 0
-    g = R.duty_glue(classes, measured, commanded, 1)
+    g = R.duty_glue(classes, measured, commanded)
     assert g["cduty_0"] == (pytest.approx(0.75), ".2f") and "MI 0.1: tripod in 90%" in g["classes"]
+    assert g["n_classes"] == (1, "d")  # 0.9 of the seeds at MI 0.1 hold the target share 0.8, 0.3 elsewhere do not
 
 
 def test_robustness_glue_names_what_keeps_the_pattern_and_what_fell():
@@ -102,3 +104,54 @@ def test_the_gain_glue_reads_rising_errors_settled_gains_and_the_per_leg_gains()
     g = R.gain_glue(per_leg, curves, settle, BudgetParams())
     assert g["rising"] == "MI 0.05, MI 0.1" and g["pl_middle"] == (pytest.approx(0.045), ".3f")
     assert g["settle_verdict"] == E.settle_text(settle, BudgetParams())
+
+
+def test_the_pattern_glue_and_the_fore_legs_verdict():
+    tripod = np.array(gait.TEMPLATES["tripod"], float)
+    g = R.pattern_glue(tripod)
+    assert g["fore_offset"] == "0.00 (RF) and 0.00 (LF)" and g["pattern"].startswith("RF ")
+    assert R.pattern_glue(None) == {"fore_offset": "-", "pattern": "-", "antiphase": "no pattern is shared"}
+    assert not R.fore_legs_furthest(tripod) and not R.fore_legs_furthest(None)
+    fore_off = tripod + np.array([0.3, 0.05, 0.0, 0.0, 0.05, 0.0])
+    assert R.fore_legs_furthest(fore_off)
+    assert not R.fore_legs_furthest(tripod + np.array([0.3, 0.35, 0.0, 0.0, 0.0, 0.0]))  # RM further off than RF
+
+
+def test_the_adaptive_table_has_fixed_and_adaptive_rows_per_mi_then_the_dual_rate_learner():
+    fixed = {mi: result(5) for mi in E.CLASS_MIS}
+    adaptive = {mi: result(3) for mi in E.CLASS_MIS}
+    table = R.adaptive_table(fixed, adaptive, result(1), 0.03, 0.1)
+    assert list(table.index) == ["fixed alpha 0.03, MI 0.05", "error-budget gain, MI 0.05", "fixed alpha 0.03, MI 0.1",
+                                 "error-budget gain, MI 0.1", "fixed alpha 0.03, MI 0.15", "error-budget gain, MI 0.15",
+                                 "dual-rate learner (thesis), MI 0.1"]
+    assert table.loc["error-budget gain, MI 0.1", "locked on the shared pattern"] == 0.3
+    g = R.adaptive_glue(adaptive[0.1], result(1))
+    assert g["ad_score"] == (0.3, ".2f") and g["dual_score"] == (0.1, ".2f") and g["class_pct"] == "90%"
+
+
+def test_recovery_cycles_targets_and_the_closing_numbers():
+    robust = {"knock LF half a cycle": result(5), "RM disabled": result(5)}
+    assert R.recovery_cycles(robust) == (None, None)  # no seed reports a recovery
+    targets = pd.DataFrame({"met": [True, False, True]}, index=["a", "b", "c"])
+    assert R.targets_glue(targets) == {"n_met": (2, "d"), "n_targets": (3, "d"), "met_list": "a; c"}
+    assert R.targets_glue(targets.assign(met=False))["met_list"] == "none"
+    here = result(10, n=20, clean_share=[1.0, 1.0, 0.8, 1.0, 1.0, 1.0], contact_duty_factor=[0.6] * 6,
+                  commanded_duty_factor=[0.6] * 6)
+    assert R.clean_worst(here) == pytest.approx(0.8)
+    assert R.share_low(here) == pytest.approx(stats.wilson_interval(10, 20)[0]) and 0.2 < R.share_low(here) < 0.5
+    scan = {(a, r): result(10, n=20) for a in E.SCAN_ALPHAS for r in E.SCAN_RATIOS}
+    g = R.closing_glue(scan, here, 0.5)
+    assert g["g0_verdict"] == "scores as high (0.50)" and g["clean_worst"] == (pytest.approx(0.8), ".0%")
+
+
+def test_only_seeds_that_fell_may_lack_a_stance_share():
+    fell = {"insect masses": result(5, fell=(0,), undefined=[["contact_duty_factor"]] + [[]] * 9)}
+    assert R.only_fallen_undefined(fell)
+    assert not R.only_fallen_undefined({"x": result(5, undefined=[["contact_duty_factor"]] + [[]] * 9)})
+
+
+def test_the_curve_cells_are_every_mi_and_scan_alpha_at_the_ratio():
+    cells = R.curve_cells(1.0 / 3.0)
+    assert list(cells) == [(mi, a) for mi in E.CLASS_MIS for a in E.SCAN_ALPHAS]
+    c = cells[(0.15, E.SCAN_ALPHAS[0])]
+    assert c == E.cell(alpha=E.SCAN_ALPHAS[0], ratio=1.0 / 3.0, mi=0.15)

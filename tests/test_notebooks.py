@@ -164,16 +164,12 @@ the package, with a docstring and a test); ``setup_hidden`` the setup cell (impo
 ``code_lines`` at most :data:`MAX_CODE_LINES` lines of code; ``fits_column`` every table and figure fits
 the page's content column (checked on the built book, tests/test_book_browser.py)."""
 
-NOT_YET_THIN: dict[str, dict[str, int | bool]] = {
-    "09_self_organized_gait.ipynb": {"code_lines": 135, "fits_column": True},
-    "10_emergence.ipynb": {"code_lines": 144, "fits_column": True},
-}
-"""A ratchet, to be emptied: the rules the two chapters still being thinned break, per chapter. A number is
-a ceiling (``functions``: def and lambda nodes, ``line_lists``: cells not stored as lists of lines,
-``code_lines``: lines; here each chapter's count after its first thinning), so the chapter may only get
-thinner: lower it as the chapter thins. ``True`` excuses the rule (``fits_column``: checked on the built
-book by tests/test_book_browser.py). An exception that is no longer needed fails its test, so the dict
-cannot go stale: remove the entry when the chapter meets the rule."""
+NOT_YET_THIN: dict[str, dict[str, int | bool]] = {}
+"""A ratchet, empty now that every chapter is thin: the rules a chapter still being thinned breaks. A number
+is a ceiling (``functions``: def and lambda nodes, ``line_lists``: cells not stored as lists of lines,
+``code_lines``: lines), so the chapter may only get thinner: lower it as the chapter thins. ``True`` excuses
+the rule (``fits_column``: checked on the built book by tests/test_book_browser.py). An exception that is no
+longer needed fails its test, so the dict cannot go stale: remove the entry when the chapter meets the rule."""
 
 
 def code_cells(nb: dict) -> list[str]:

@@ -144,15 +144,10 @@ def test_recovery_glue_reads_each_named_row_and_a_missing_return_is_a_dash():
     rows = {name: {"measured: returned": 0.5, "measured: relocked": 0.25, "commanded: returned": 1.0,
                    "measured: median cycles to return": float("nan") if name.startswith("disable") else 3.0,
                    "path speed before [BL/s]": 0.4, "path speed after [BL/s]": 0.2} for name in S.RECOVERY_ROWS.values()}
-    g = S.recovery_glue(pd.DataFrame(rows).T)
+    g = S.recovery_glue(pd.DataFrame(rows).T, 45.0)
+    assert g["very_long"] == (45.0, ".0f")
     assert g["knock_cycles"] == "3" and g["amp_cycles"] == "-" and g["nb_amp_cycles"] == "-"
     assert g["nb_knock_relocked"] == (0.25, ".0%") and g["amp_speed_after"] == (0.2, ".2f")
-
-
-def test_every_ablation_is_a_valid_cell_that_changes_the_experiment():
-    base = selforg.canonical_params(selforg.Cell())
-    keys = [selforg.canonical_params(selforg.Cell(**changes)) for changes in S.ABLATIONS.values()]
-    assert all(k != base for k in keys) and len({str(k) for k in keys}) == len(keys)
 
 
 def test_ablation_scan_and_longer_glue_follow_their_cells():
@@ -168,3 +163,27 @@ def test_ablation_scan_and_longer_glue_follow_their_cells():
     g = S.longer_glue(longer, "fixed", 0.02)
     assert g["long_fixed_ff_locked"] == (1.0, ".0%") and g["long_adaptive_ff_locked"] == (0.5, ".0%")
     assert g["alpha_learnt_lo"] == (0.03, ".3f") and g["alpha_learnt_above"] == (1.0, ".0%")  # every seed ends at 0.03
+
+
+def test_lift_offs_per_cycle_skip_seeds_without_a_count_for_every_leg():
+    c = cell([[1.0] * 6] * 3)
+    steps = S.lift_offs_per_cycle({"a": c, "b": c})
+    assert steps.shape == (6, 6) and np.allclose(steps, 1.0)  # a steady tripod: one lift-off per leg and cycle
+    un = study.Unloading(trace=None, footfalls=np.zeros((1, 6)), stance_runs=np.array([1]), swing_runs=np.array([30]),
+                         stance_short=0.9, swing_long=0.6)
+    g = S.unloading_glue(un, {"a": c})
+    assert g["stance_short"] == (0.9, ".0%") and g["steps_per_cycle"].startswith("1.00 (legs and seeds from 1.00")
+
+
+def test_the_sensitivity_verdict_counts_the_definitions_that_keep_the_direction():
+    import pandas as pd
+
+    main = {"alpha = 0": cell([[1.0] * 6] * 4, n_good=4), "fixed": cell([[1.0] * 6] * 4, n_good=1)}  # fixed locks fewer
+    sens = pd.DataFrame({"a": [1.0, 0.25], "b": [0.5, 0.75]}, index=["alpha = 0", "fixed"])
+    assert S.sensitivity_verdict(sens, main, "fixed") == "holds for 1 of the 2 definitions"
+    assert S.sensitivity_verdict(sens[["a"]], main, "fixed") == "holds for every definition"
+
+
+def test_class_names_are_the_majority_classes_on_either_events():
+    assert S.class_names({"a": cell([[1.0] * 6] * 4), "b": cell([[1.0] * 6] * 4)}) == "tripod"
+    assert S.class_names({"a": cell([[1.0] * 6] * 4, n_good=0, bad=scattered)}) == "none"

@@ -96,3 +96,19 @@ def test_runner_many_runs_the_cells_as_calling_it_would(monkeypatch):
     assert kept["again"] is many["zero"] and kept["changed"].params.alpha == 0.02 and len(calls) == 8
     with pytest.raises(ValueError, match=r"Runner\.many\.cells\['x'\] = 3 is invalid"):
         run.many({"x": 3})
+
+
+def test_a_shown_table_has_the_same_values_with_each_view_written_once():
+    cells = {"none": cell(0, speed=0.1), "half": cell(5), "most": cell(9)}
+    t = study.table(cells, extra=("measured: median distance to nearest template",))
+    s = study.shown(t)
+    assert list(s.columns) == ["none", "half", "most"]
+    views = list(s.index.get_level_values(0))
+    assert views == sorted(views, key=["commanded", "measured", ""].index)  # each view's measures together
+    assert views.count("measured") == 6 and s.index[-1] == ("", "falls")  # the extra measured column joins them
+    for (view, measure), row in s.iterrows():
+        name = f"{view}: {measure}" if view else measure
+        assert list(row) == list(t[name]), name  # the values are the table's own
+    wide = study.shown(t[["measured: locked", "speed [BL/s]", "commanded: locked"]], transpose=False)
+    assert list(wide.columns) == [("measured", "locked"), ("", "speed [BL/s]"), ("commanded", "locked")]
+    assert list(wide.index) == ["none", "half", "most"] and wide[("measured", "locked")].tolist() == [0.0, 0.5, 0.9]

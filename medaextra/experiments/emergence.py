@@ -33,6 +33,8 @@ SCAN_ALPHAS: tuple[float, ...] = (0.015, 0.03, 0.06)  # own-load gain: half, onc
 SCAN_RATIOS: tuple[float, ...] = (0.0, 1.0 / 3.0, 1.0)  # neighbour gain over own-load gain, g / alpha
 CLASS_MIS: tuple[float, ...] = (0.05, 0.1, 0.15)  # stance share 0.71, 0.56, 0.44 with the 0.2-s swing
 POSTERIOR_WEIGHTS: tuple[float, float, float] = (0.1, 0.7, 0.2)  # the default weights, front and back swapped
+SWAPPED_WEIGHTS: tuple = tuple(zip(("feedback.anterior_weight", "feedback.posterior_weight",
+                                  "feedback.contralateral_weight"), POSTERIOR_WEIGHTS))  # as cell overrides
 
 # the targets (issue of the emergence study): shares of seeds unless said otherwise
 TARGET_CLASS_SHARE: float = 0.9
@@ -249,14 +251,15 @@ def nearest(cells: dict, key: tuple) -> tuple:
 
 def mi_table(coupled: dict, control: dict) -> pd.DataFrame:
     """Per MI the coupled cell and the uncoupled control (``{mi: result}`` each): locking, the largest
-    shared pattern, class, convergence, distance to a template, speed and falls."""
+    shared pattern, the majority canonical class and its share, the median convergence ("cycles to
+    lock"), distance to a template, speed and falls (short column names: the table fits the page's column)."""
     rows = {}
     for mi in coupled:
         for name, r in ((f"emergent, MI {mi:g}", coupled[mi]), (f"alpha = 0 control, MI {mi:g}", control[mi])):
             a = r.agreement("measured")
             rows[name] = {"locked": a.fraction_locked, "largest shared pattern": a.cluster_fraction,
-                          "locked on it": r.locked_in_cluster("measured"), "canonical class": a.majority_class or "-",
-                          "in that class": a.majority_fraction, "median convergence [cycles]": a.median_convergence_cycles,
+                          "locked on it": r.locked_in_cluster("measured"), "class": a.majority_class or "-",
+                          "in it": a.majority_fraction, "cycles to lock": a.median_convergence_cycles,
                           "distance to template [cycles]": r.median_class_distance("measured"),
                           "speed [BL/s]": r.aggregate["mean_speed_bl_s"], "falls": r.aggregate["falls"]}
     return pd.DataFrame(rows).T

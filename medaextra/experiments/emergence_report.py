@@ -12,19 +12,30 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from medaextra.analysis.stats import shares_separated
+from medaextra.analysis.gait import CLASS_DISTANCE_MAX
+from medaextra.analysis.stats import shares_separated, wilson_interval
 from medaextra.control.learning import BudgetParams
 from medaextra.experiments.emergence import (
     CLASS_MIS,
     ONSET_S,
+    SCAN_ALPHAS,
+    TARGET_CLASS_SHARE,
     TARGET_ROBUST_SHARE,
+    TARGET_SPEED_CLASS_SHARE,
     OpenLoop,
+    adaptive_row,
+    antiphase_text,
+    cell,
+    median_recovery,
     mean_error,
     measured_duty,
+    no_neighbour_text,
     score,
     settle_text,
+    tripod_offsets,
 )
 from medaextra.experiments.results import SelforgResult
+from medaextra.legs import LEGS
 from medaextra.sim.trace import FALL_TILT_DEG
 
 
@@ -99,9 +110,11 @@ def class_count(classes: dict, share: float) -> int:
     return len({c for c, f in classes.values() if c and f >= share})
 
 
-def duty_glue(classes: dict, measured: np.ndarray, commanded: np.ndarray, n_classes: int) -> dict:
+def duty_glue(classes: dict, measured: np.ndarray, commanded: np.ndarray) -> dict:
     """Stance shares per MI (``measured``, ``commanded``: :func:`duties`; the mean over the legs), the
-    majority class per MI (``classes``) and the number of classes that hold the target share."""
+    majority class per MI (``classes``) and the number of classes that hold the target share somewhere
+    (:func:`class_count` at :data:`~medaextra.experiments.emergence.TARGET_SPEED_CLASS_SHARE`)."""
+    n_classes = class_count(classes, TARGET_SPEED_CLASS_SHARE)
     return {**{f"duty_{k}": (v, ".2f") for k, v in enumerate(measured.mean(axis=1))},
             **{f"cduty_{k}": (v, ".2f") for k, v in enumerate(commanded.mean(axis=1))},
             "classes": "; ".join(f"MI {mi:g}: {c or 'none'} in {f:.0%}" for mi, (c, f) in classes.items()),
@@ -112,6 +125,13 @@ def early_falls(robust: dict) -> dict:
     """Per robustness cell: the seeds without a measured stance share (they fell before the feedback
     started; the seed lists it in ``undefined``)."""
     return {k: sum("contact_duty_factor" in s.undefined for s in r.seeds) for k, r in robust.items()}
+
+
+def only_fallen_undefined(robust: dict) -> bool:
+    """In every robustness cell, do at most as many seeds lack a measured stance share as fell
+    (:func:`early_falls`)?"""
+    early = early_falls(robust)
+    return all(early[k] <= r.aggregate["falls"] for k, r in robust.items())
 
 
 def robust_glue(robust: dict, table: pd.DataFrame, n_seeds: int, at_s: float, knock: float | None,
@@ -188,3 +208,85 @@ def gain_glue(per_leg: SelforgResult, curves: dict, settle: dict, budget: Budget
             "pl_score": (score(per_leg), ".2f"), "rising": ", ".join(f"MI {mi:g}" for mi in rising) or "no MI",
             "settled": "; ".join(f"MI {mi:g}: α {a:.3f}, error {e:.3f}" for mi, (a, e) in settle.items()),
             "settle_verdict": settle_text(settle, budget)}
+
+
+def pattern_glue(pattern: np.ndarray | None) -> dict:
+    """The shared pattern (phase of each leg against LH, cycles) as text, its fore legs' offsets from the
+    tripod template, and which antiphase pairs it keeps (:func:`~medaextra.experiments.emergence.antiphase_text`);
+    "-" for the first two when no pattern is shared."""
+    off = tripod_offsets(pattern)
+    return {"fore_offset": "-" if off is None else f"{abs(off[0]):.2f} (RF) and {abs(off[3]):.2f} (LF)",
+            "pattern": "-" if pattern is None else " ".join(f"{leg} {v:.2f}" for leg, v in zip(LEGS, pattern)),
+            "antiphase": antiphase_text(pattern)}
+
+
+def fore_legs_furthest(pattern: np.ndarray | None, tolerance: float = CLASS_DISTANCE_MAX) -> bool:
+    """Is it the fore legs that keep a shared ``pattern`` from the tripod: a fore leg more than ``tolerance``
+    (cycles) off its tripod phase, and both middle legs and RH nearer to theirs than the furthest fore leg?
+    False when no pattern is shared."""
+    off = tripod_offsets(pattern)
+    if off is None:
+        return False
+    fore = max(abs(off[0]), abs(off[3]))
+    return bool(fore > tolerance and max(abs(off[k]) for k in (1, 2, 4)) < fore)
+
+
+def curve_cells(ratio: float) -> dict:
+    """The fixed-gain cells of the error curves: each MI of ``CLASS_MIS`` x each alpha of the scan, at
+    neighbour ratio ``ratio``, keyed ``(mi, alpha)``."""
+    return {(mi, a): cell(alpha=a, ratio=ratio, mi=mi) for mi in CLASS_MIS for a in SCAN_ALPHAS}
+
+
+def adaptive_table(fixed: dict, adaptive: dict, dual: SelforgResult, alpha: float, mi: float) -> pd.DataFrame:
+    """The adaptive gains against the fixed gain ``alpha``: per MI of ``fixed`` (MI -> result) the fixed cell
+    and the error-budget gain's (``adaptive``), then the thesis's dual-rate learner (``dual``, run at ``mi``),
+    one :func:`~medaextra.experiments.emergence.adaptive_row` each."""
+    rows = {}
+    for m in fixed:
+        rows[f"fixed alpha {alpha:g}, MI {m:g}"] = adaptive_row(fixed[m])
+        rows[f"error-budget gain, MI {m:g}"] = adaptive_row(adaptive[m])
+    rows[f"dual-rate learner (thesis), MI {mi:g}"] = adaptive_row(dual)
+    return pd.DataFrame(rows).T
+
+
+def adaptive_glue(adaptive: SelforgResult, dual: SelforgResult) -> dict:
+    """The error-budget gain's (``adaptive``) and the dual-rate learner's (``dual``) share locked on the
+    shared pattern at the operating point, the dual-rate learner's final gain (mean over seeds and legs) and
+    the class target's share."""
+    return {"ad_score": (score(adaptive), ".2f"), "dual_score": (score(dual), ".2f"),
+            "dual_alpha": (float(dual.alpha_final().mean()), ".3f"), "class_pct": f"{TARGET_CLASS_SHARE:.0%}"}
+
+
+def recovery_cycles(robust: dict) -> tuple[float | None, float | None]:
+    """The median cycles to return after the knock of LF and to relock with RM disabled, on the measured
+    footfalls of the robustness cells (:func:`~medaextra.experiments.emergence.robust_cells`); None where no
+    seed did."""
+    return (median_recovery(robust["knock LF half a cycle"], "returned_cycles"),
+            median_recovery(robust["RM disabled"], "relocked_cycles"))
+
+
+def targets_glue(targets: pd.DataFrame) -> dict:
+    """How many of the targets (:func:`~medaextra.experiments.emergence.target_table`) are met, of how many,
+    and which."""
+    met = targets["met"].astype(bool)
+    return {"n_met": (int(met.sum()), "d"), "n_targets": (len(met), "d"), "met_list": "; ".join(targets.index[met]) or "none"}
+
+
+def clean_worst(here: SelforgResult) -> float:
+    """The clean share of step cycles of the operating point's worst leg."""
+    return min(here.footfall_summary()["clean_share"])
+
+
+def share_low(result: SelforgResult) -> float:
+    """The lower end of the 90 % Wilson interval of the share of seeds locked on the shared pattern."""
+    n = len(result.seeds)
+    return wilson_interval(round(score(result) * n), n)[0]
+
+
+def closing_glue(scan: dict, here: SelforgResult, period_s: float) -> dict:
+    """The closing comparison: how the scan's own-load rule alone (g = 0) scores against the operating point
+    ``here`` (:func:`~medaextra.experiments.emergence.no_neighbour_text`), the median convergence in seconds
+    (cycles of ``period_s``; "-" when the median seed does not converge) and the worst leg's clean share."""
+    conv = here.agreement("measured").median_convergence_cycles
+    return {"g0_verdict": no_neighbour_text(scan, score(here), len(here.seeds)),
+            "conv_s": "-" if conv is None else f"{conv * period_s:.0f}", "clean_worst": (clean_worst(here), ".0%")}

@@ -1,13 +1,14 @@
 """Chapter 9: does a gait self-organize from own-load feedback? What the chapter glues, cell group by
-cell group: its settings, the main cells' agreement, the alpha scan, the ablation (:data:`ABLATIONS`),
-the neighbour-term grid (and whether its best cell is ahead by more than chance), the longer runs, the
+cell group: its settings, the main cells' agreement, the alpha scan, the ablation, the neighbour-term
+grid (and whether its best cell is ahead by more than chance), the longer runs, the
 learner's lag, the recovery cells, the foot contacts, the step toward coordination (Tegotae) and the
 summary over every cell.
 
 Each ``*_glue`` function returns ``{name: (value, format)}`` (or ``{name: text}``) for
 :func:`medaextra.notebook.glue_all`; the functions take ``{name: SelforgResult}`` dicts, as
 :mod:`medaextra.experiments.study` does. The chapter keeps its claims; the numbers they test come from
-here or from the tables of :mod:`~medaextra.experiments.study`.
+here or from the tables of :mod:`~medaextra.experiments.study`. The cells themselves (what each experiment
+changes on the base cell) are :mod:`medaextra.experiments.selforg_cells`.
 """
 
 from __future__ import annotations
@@ -102,7 +103,8 @@ def toward_glue(tg: SelforgResult, control: SelforgResult, p: ControllerParams, 
     swing; ``p`` the preset) against its uncoupled ``control``: the commanded stance share at MI
     0.05/0.1/0.15, the neighbour weights, cluster and locked shares, speed, heading, straight share after
     ``onset_s``, pattern, template distance, stance share, the worst leg's clean share, and whether the two
-    cluster shares differ by more than chance."""
+    cluster shares differ by more than chance. (With a fixed swing the commanded stance share, 1 - swing /
+    period, falls with MI by construction: glued, not claimed.)"""
     pattern = tg.cluster_mean()
     n = len(tg.seeds)
     apart = stats.shares_separated(control.agreement().cluster_fraction, len(control.seeds),
@@ -243,30 +245,17 @@ RECOVERY_ROWS: dict[str, str] = {"knock": "knock LF", "amp": "disable RM", "nb_k
 """The recovery cells the chapter names, by glue prefix."""
 
 
-def recovery_glue(table: pd.DataFrame) -> dict:
+def recovery_glue(table: pd.DataFrame, very_long_s: float) -> dict:
     """Each of :data:`RECOVERY_ROWS` of a :func:`~medaextra.experiments.study.recovery_table`: the shares
     that return and relock, the median cycles to return ("-" when none returns), the commanded events'
-    return share; and the path speed before and after RM is disabled."""
-    rows, out = table.to_dict("index"), {}
+    return share; the path speed before and after RM is disabled; the neighbour-term runs' length (s)."""
+    rows, out = table.to_dict("index"), {"very_long": (very_long_s, ".0f")}
     for key, name in RECOVERY_ROWS.items():
         r, back = rows[name], rows[name]["measured: median cycles to return"]
         out |= {f"{key}_returned": (r["measured: returned"], ".0%"), f"{key}_relocked": (r["measured: relocked"], ".0%"),
                 f"{key}_cycles": "-" if back is None or back != back else f"{back:.0f}",
                 f"{key}_cmd_returned": (r["commanded: returned"], ".0%")}
     return out | {f"amp_speed_{k}": (rows["disable RM"][f"path speed {k} [BL/s]"], ".2f") for k in ("before", "after")}
-
-
-ABLATIONS: dict[str, dict] = {
-    "no touch-down gate": {"overrides": (("gate.mode", "none"),)},
-    "gate reset only (phase reset)": {"overrides": (("gate.mode", "reset"),)},
-    "no foot descent in the hold": {"overrides": (("gate.descent_m_s", 0.0),)},
-    "damper towards rest": {"damper_reference": "zero"}, "stiff position servo": {"compliant": False},
-    "tripod-share normalisation": {"overrides": (("force.normalisation", "tripod"),)},
-    "insect loops": {"overrides": (("trajectory", "insect"),)},
-    "hold point mid-swing": {"overrides": (("hold_lead", 0.5),)},
-}
-"""The ablation: each ingredient of the selforg preset removed or replaced, as changes of its
-:class:`~medaextra.experiments.selforg.Cell`."""
 
 
 def ablation_glue(table: pd.DataFrame, base: str = "selforg") -> dict:
@@ -301,3 +290,56 @@ def longer_glue(longer: dict[str, SelforgResult], fixed: str, fixed_alpha: float
     alpha = longer["adaptive"].alpha_final()
     return out | {"alpha_learnt_lo": (alpha.min(), ".3f"), "alpha_learnt_hi": (alpha.max(), ".3f"),
                   "alpha_learnt_above": ((alpha > fixed_alpha).mean(), ".0%")}
+
+
+def feet_table(feet: dict[str, SelforgResult], clean: pd.DataFrame) -> pd.DataFrame:
+    """The foot-contact cells' clean shares (``clean``, :func:`~medaextra.experiments.study.footfall_table`)
+    beside their locked and shared shares and speed."""
+    return pd.concat([clean, study.table(feet, columns=["measured: locked", "measured: cluster", "speed [BL/s]"])], axis=1)
+
+
+PATTERN_COLUMNS: tuple[str, ...] = ("measured: cluster mean (RF RM RH LF LM)", "measured: median distance to nearest template")
+"""The extra columns of a table that shows each cell's shared pattern and its distance to the templates."""
+
+GRID_COLUMNS: list[str] = [
+    "commanded: locked", "commanded: locked in the cluster", "measured: locked", "measured: cluster",
+    "measured: locked in the cluster", "measured: median convergence [cycles]", "measured: cluster mean (RF RM RH LF LM)",
+    "speed [BL/s]", "mean |heading change| [deg]"]
+"""The columns of the neighbour-term grid's table."""
+
+
+def grid_rows(grid: dict[tuple[float, float], SelforgResult]) -> dict[str, SelforgResult]:
+    """The neighbour-term grid (``(alpha, g)`` -> result) keyed by row label ("alpha A, g G")."""
+    return {f"alpha {a:g}, g {g:g}": r for (a, g), r in grid.items()}
+
+
+def lift_offs_per_cycle(cells: dict[str, SelforgResult]) -> np.ndarray:
+    """Every leg's measured lift-offs per commanded cycle, shape (n_seeds, 6), over the seeds of all ``cells``
+    that have one for every leg."""
+    return np.array([s.measured.steps_per_cycle for r in cells.values() for s in r.seeds
+                     if s.measured.steps_per_cycle and None not in s.measured.steps_per_cycle])
+
+
+def class_names(cells: dict[str, SelforgResult]) -> str:
+    """The majority gait classes any of ``cells`` reaches, on the footfalls or the commanded events, in
+    alphabetical order ("none" if none)."""
+    found = {c for r in cells.values() for c in (r.agreement().majority_class, r.agreement("commanded").majority_class) if c}
+    return ", ".join(sorted(found)) or "none"
+
+
+def unloading_glue(un: study.Unloading, cells: dict[str, SelforgResult]) -> dict:
+    """The unloadings of one run (``un``, :func:`~medaextra.experiments.study.unloading`): the shares of short
+    unloadings in stance and long ones in swing; and the lift-offs per cycle over the seeds of ``cells``
+    (:func:`lift_offs_per_cycle`), their mean and range."""
+    steps = lift_offs_per_cycle(cells)
+    return {"stance_short": (un.stance_short, ".0%"), "swing_long": (un.swing_long, ".0%"),
+            "steps_per_cycle": f"{steps.mean():.2f} (legs and seeds from {steps.min():.2f} to {steps.max():.2f})"}
+
+
+def sensitivity_verdict(sens: pd.DataFrame, main: dict[str, SelforgResult], fixed: str) -> str:
+    """Does the comparison of the main cells' footfall locking (whether the ``fixed`` cell locks fewer seeds
+    than the alpha = 0 control) keep its direction for every footfall definition of ``sens``
+    (:func:`~medaextra.experiments.study.sensitivity_table` of ``main``)?"""
+    fewer = main[fixed].agreement("measured").fraction_locked < main["alpha = 0"].agreement("measured").fraction_locked
+    kept = [(sens.loc[fixed, v] < sens.loc["alpha = 0", v]) == fewer for v in sens.columns]
+    return "holds for every definition" if all(kept) else f"holds for {sum(kept)} of the {len(kept)} definitions"

@@ -100,6 +100,27 @@ def table(cells: dict[str, SelforgResult], columns: list[str] | None = None, ext
     return pd.DataFrame(rows).T[list(columns) + list(extra)]
 
 
+def shown(table: pd.DataFrame, transpose: bool = True) -> pd.DataFrame:
+    """A study table as the book shows it, narrow enough for the page's column: one column per cell and
+    one row per measure (``transpose``; otherwise a column per measure), each measure named
+    ``"view: measure"`` split into a two-level label (view, measure), so that the view ("commanded",
+    "measured") is written once for its measures; the measures of one view are kept together, the views in
+    the order they first appear. The values are the table's own."""
+    out = table.T if transpose else table.copy()
+    names = [str(n) for n in (out.index if transpose else out.columns)]
+    split = [tuple(n.split(": ", 1)) if ": " in n else ("", n) for n in names]
+    views = list(dict.fromkeys(v for v, _ in split))
+    order = sorted(range(len(split)), key=lambda i: views.index(split[i][0]))  # stable: each view's own order
+    labels = pd.MultiIndex.from_tuples([split[i] for i in order])
+    if transpose:
+        out = out.iloc[order]
+        out.index = labels
+    else:
+        out = out.iloc[:, order]
+        out.columns = labels
+    return out
+
+
 def best(cells: dict[str, SelforgResult], score: Callable[[SelforgResult], float]) -> tuple[str | None, float]:
     """The cell with the highest ``score`` and that score (None when no cell scores above 0)."""
     scores = {name: score(cell) or 0.0 for name, cell in cells.items()}
