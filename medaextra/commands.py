@@ -289,7 +289,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
 
     params = preset(args.preset, alpha=_preset_alpha(args.alpha))  # ADAPTIVE: the preset's rule adapts it
     args.alpha = params.alpha if isinstance(params.alpha, str) else f"{params.alpha:g}"
-    sim = sim_for(args.preset, masses=args.masses)
+    sim = sim_for(args.preset, mi=params.mi, masses=args.masses)
     check_distinct({"--csv": args.csv, "--video": check_named(args.video, "--video")})
     _output(args.csv, args.force, "--csv")
     label = f"walk {args.preset} alpha={args.alpha}"

@@ -117,3 +117,27 @@ def test_every_mechanism_is_a_valid_change_of_the_emergent_preset():
         assert about and params.mi == P.EMERGENT_MI, name
         if dict(changes).get("alpha") == 0.0:
             assert params.feedback.neighbour_gain == 0.0 and params.coordination.active, name
+
+
+def test_a_scheduled_field_follows_the_mi_and_only_the_scheduled_preset_has_one():
+    knots = ((0.05, 100.0), (0.1, 200.0), (0.15, 400.0))
+    assert [P.scheduled_value(knots, m) for m in (0.01, 0.05, 0.075, 0.1, 0.125, 0.15, 0.5)] == \
+        pytest.approx([100.0, 100.0, 150.0, 200.0, 300.0, 400.0, 400.0])
+    assert P.preset("scheduled") == P.preset("coordinated")  # the same controller, another body
+    field, schedule = P.REGISTRY["scheduled"].sim_schedule[0]
+    assert field == "actuation.spring_nm_per_rad" and schedule == P.SPRING_SCHEDULE
+    for mi, spring in P.SPRING_SCHEDULE:
+        assert P.sim_changes("scheduled", mi) == P.sim_changes("coordinated") + ((field, spring),)
+    assert P.sim_changes("scheduled") == P.sim_changes("scheduled", P.preset("scheduled").mi)  # the preset's own MI
+    for name in P.PRESETS:
+        if name != "scheduled":  # no other preset's simulator depends on the MI
+            assert P.sim_changes(name, 0.02) == P.sim_changes(name) == P.sim_changes(name, 0.3)
+
+
+@pytest.mark.parametrize("knots, mi, words", [
+    ((), 0.1, "schedule"), (((0.1, 1.0), (0.05, 2.0)), 0.1, "strictly rising"), (((0.1, float("inf")),), 0.1, "finite values"),
+    (((0.1, "x"),), 0.1, "pairs of numbers"), (((0.1, 1.0),), 0.0, "positive finite"), (((0.1, 1.0),), float("nan"), "mi")])
+def test_a_bad_schedule_or_mi_names_the_owner(knots, mi, words):
+    with pytest.raises(ValueError, match="owner") as err:
+        P.scheduled_value(knots, mi, "owner")
+    assert words in str(err.value)

@@ -11,6 +11,7 @@ from medaextra.experiments import slow_end as E
 from medaextra.experiments import stiffness as K
 from medaextra.experiments.coordination import mechanism_cell
 from medaextra.experiments.results import SelforgResult
+from medaextra.experiments.selforg import Cell, canonical_params
 from medaextra.sim.physics import Actuation
 from tests.test_slow_end import _seed
 
@@ -94,3 +95,14 @@ def test_the_table_has_one_row_per_mi_with_its_spring(sweep):
     assert list(table.index) == ["0.05", "0.1", "0.15"] and table.index.name == "MI" and tuple(table.columns) == K.SHOWN
     assert list(table["spring [N m/rad]"]) == [100.0, 200.0, 400.0]
     assert list(table["class"]) == ["tetrapod", "tripod", "tripod"] and table.loc["0.1", "in class"] == 1.0
+
+
+@pytest.mark.parametrize("mi", [0.04, 0.065, 0.08, 0.1, 0.13, 0.2])
+def test_the_scheduled_preset_is_the_scheduled_cell_at_every_mi(mi):
+    """``Cell(preset="scheduled")`` resolves to the parameters of the chapter's scheduled cell (so the two share
+    their cached seeds), its spring the schedule's at the cell's MI."""
+    cell = Cell(preset="scheduled", mi=mi, seconds=20.0)
+    assert canonical_params(cell) == canonical_params(K.scheduled_cell(mi, 20.0))
+    assert cell.sim_params().actuation.spring_nm_per_rad == K.scheduled_spring(mi)
+    assert Cell(preset="scheduled", seconds=20.0, overrides=(("mi", mi),)).sim_params().actuation.spring_nm_per_rad \
+        == K.scheduled_spring(mi)  # an MI set as an override is the MI the spring follows too

@@ -81,3 +81,15 @@ def test_walks_on_two_workers_are_the_walks_one_by_one():
         walk.walks(params, seconds=1.5, label="x")
     with pytest.raises(ValueError, match=r"walks.params\['x'\]"):
         walk.walks({"x": "thesis"}, seconds=1.5)
+
+
+def test_the_simulator_of_a_preset_follows_the_mi_only_where_the_preset_schedules_a_field():
+    from medaextra.control.presets import SPRING_SCHEDULE
+    from medaextra.experiments.walk import sim_for
+
+    assert sim_for("scheduled").actuation.spring_nm_per_rad == dict(SPRING_SCHEDULE)[0.1]  # the preset's own MI
+    assert sim_for("scheduled", mi=0.05).actuation.spring_nm_per_rad == SPRING_SCHEDULE[0][1]
+    assert sim_for("scheduled", mi=0.13, foot_friction=1.0).foot_friction == 1.0
+    assert sim_for("coordinated", mi=0.05) == sim_for("coordinated") == sim_for("coordinated", mi=0.13)
+    with pytest.raises(ValueError, match="mi"):
+        sim_for("scheduled", mi=float("nan"))

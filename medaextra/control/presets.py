@@ -13,10 +13,13 @@ a fixed feedback strength; :data:`ADAPTIVE`, set each tick by the preset's adapt
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from medaextra.control.controller import ADAPTIVE, ControllerParams
-from medaextra.validation import invalid, replaced
+from medaextra.validation import invalid, is_real, replaced
 
 SELFORG_ALPHA: float = 0.03  # chapter 9: the fixed alpha of the selforg preset (its alpha scan)
 
@@ -32,6 +35,11 @@ SOFT_FEET: tuple = (("foot_stiffness_n_m", SOFT_FOOT_STIFFNESS_N_M), ("foot_damp
 
 COMPLIANT_JOINTS: tuple = (("actuation.mode", "spring"),)
 """SimParams change for spring + damper joints (chapter 9)."""
+
+SPRING_SCHEDULE: tuple[tuple[float, float], ...] = ((0.065, 80.0), (0.1, 145.0), (0.13, 320.0))
+"""(MI, joint spring in N m/rad) knots of the ``scheduled`` preset, the book's choice (chapter 12; the scans it
+comes from: :mod:`medaextra.experiments.stiffness`): soft up to the first knot, stiffer with every step of MI
+up to the last, constant beyond (:func:`scheduled_value`)."""
 
 
 @dataclass(frozen=True)
@@ -50,6 +58,9 @@ class Preset:
         When set, the neighbour gain follows the own-load gain: ``g = ratio x alpha``
         (:func:`neighbour_gain_for`; for an adaptive alpha, ``ratio x`` the preset's own alpha), and
         ``alpha = 0`` is the uncoupled control (:func:`uncoupled`).
+    sim_schedule : tuple of (name, knots)
+        Dotted SimParams fields that follow the controller's MI: ``knots`` are (MI, value) pairs,
+        the value linear between them (:func:`scheduled_value`); applied after ``sim``.
     about : str
         One line for tables and ``--help``.
     """
@@ -58,6 +69,7 @@ class Preset:
     controller: tuple = ()
     sim: tuple = ()
     neighbour_ratio: float | None = None
+    sim_schedule: tuple = ()
     about: str = ""
 
 
@@ -86,6 +98,9 @@ REGISTRY: dict[str, Preset] = {
         ("coordination.rule", "cruse"),
     ), sim=SOFT_FEET, about="chapter 12's winner: Cruse's rules 1-3 on the step phase and the touch-down gate, no "
                             "load into the CPGs, on chapter 10's body (its control: emergent at alpha 0)"),
+    "scheduled": Preset("coordinated", sim_schedule=(("actuation.spring_nm_per_rad", SPRING_SCHEDULE),),
+                        about="chapter 12's winner on joint springs that stiffen with speed (SPRING_SCHEDULE: "
+                              "80 N m/rad up to MI 0.065, 145 at 0.1, 320 at 0.13)"),
 }
 """Every preset, by name (a new preset is one entry; the command line offers these names)."""
 
@@ -178,9 +193,36 @@ def preset(name: str, alpha: float | str | None = None) -> ControllerParams:
     return replace(params, feedback=replace(params.feedback, neighbour_gain=neighbour_gain_for(gain_of, ratio)))
 
 
-def sim_changes(name: str) -> tuple:
-    """The dotted SimParams changes of the preset ``name``, its bases' first."""
-    return tuple(change for entry in chain(name) for change in entry.sim)
+def sim_changes(name: str, mi: float | None = None) -> tuple:
+    """The dotted SimParams changes of the preset ``name``, its bases' first, then its scheduled fields at
+    the controller's MI ``mi`` (None: the preset's own MI; :attr:`Preset.sim_schedule`)."""
+    entries = chain(name)
+    fixed = tuple(change for entry in entries for change in entry.sim)
+    schedule = [item for entry in entries for item in entry.sim_schedule]
+    if not schedule:
+        return fixed
+    at = preset(name).mi if mi is None else mi
+    return fixed + tuple((field, scheduled_value(knots, at, f"sim_changes({name!r})")) for field, knots in schedule)
+
+
+def scheduled_value(knots, mi: float, owner: str = "scheduled_value") -> float:
+    """The value of a schedule at MI ``mi``: ``knots`` are (MI, value) pairs of numbers, MIs positive and
+    strictly rising; linear between knots, the first knot's value below it and the last's above. A bad
+    schedule or MI is an error naming ``owner``'s field."""
+    try:
+        pairs = [(m, v) for m, v in knots]
+    except (TypeError, ValueError):
+        pairs = None
+    if pairs is None or not all(is_real(m) and is_real(v) for m, v in pairs):
+        raise invalid(owner, "schedule", knots, "(MI, value) pairs of numbers")
+    mis, values = [float(m) for m, _ in pairs], [float(v) for _, v in pairs]
+    if not mis or any(b <= a for a, b in zip(mis, mis[1:])) or not all(math.isfinite(m) and m > 0 for m in mis):
+        raise invalid(owner, "schedule", knots, "at least one knot, its MIs positive and strictly rising")
+    if not all(math.isfinite(v) for v in values):
+        raise invalid(owner, "schedule", knots, "finite values")
+    if not (is_real(mi) and math.isfinite(float(mi)) and mi > 0):
+        raise invalid(owner, "mi", mi, "a positive finite number")
+    return float(np.interp(float(mi), mis, values))
 
 
 def neighbour_gain_for(alpha: float, ratio: float = EMERGENT_NEIGHBOUR_RATIO) -> float:

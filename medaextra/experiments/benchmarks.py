@@ -114,7 +114,8 @@ def tick_benchmark(preset: str = "emergent", seconds: float = 10.0, seed: int = 
         ``seed``.
     """
     check_int("tick_benchmark", "repeats", repeats, 1, 100)
-    params, sim = presets.preset(preset), sim_for(preset)
+    params = presets.preset(preset)
+    sim = sim_for(preset, mi=params.mi)
     walk(params, seconds=min(seconds, 0.5), seed=seed, sim=sim)  # the network and caches, outside the timing
     best = {"closed": np.inf, "engine": np.inf, "bare": np.inf}
     ticks = 0

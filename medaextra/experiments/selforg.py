@@ -72,8 +72,8 @@ class Cell:
     ----------
     preset : str
         A preset of :data:`medaextra.control.presets.REGISTRY` (its controller and the simulator it is
-        meant for): ``selforg`` (default), ``emergent`` (chapter 10, on compliant feet), ``corrected``
-        or ``thesis``.
+        meant for): ``selforg`` (default), ``emergent`` (chapter 10, on compliant feet), ``coordinated``
+        and ``scheduled`` (chapter 12), ``corrected`` or ``thesis``.
     alpha : float, ADAPTIVE or None
         Feedback strength. None (default): the preset's own; a number: fixed (0: the uncoupled control,
         for ``emergent`` every load-driven coupling off, :func:`medaextra.control.presets.uncoupled`);
@@ -173,7 +173,8 @@ class Cell:
             raise ValueError(f"Cell.overrides = {self.overrides!r} is invalid: {exc}") from None
 
     def sim_params(self) -> SimParams:
-        """The simulator half: the preset's, with this cell's joints, ground, masses and overrides."""
+        """The simulator half: the preset's (its scheduled fields at this cell's MI), with this cell's joints,
+        ground, masses and overrides."""
         known = {f.name for f in fields(SimParams)} - {"terrain", "masses", "mode", "on_failure"}
         for name, value in self.sim_overrides:
             if name.partition(".")[0] not in known or name == "actuation":
@@ -183,7 +184,8 @@ class Cell:
                ("actuation.damper_reference", self.damper_reference), ("terrain", TERRAINS[self.terrain]()),
                ("masses", self.masses))
         try:
-            return replaced(SimParams(), sim_changes(self.preset) + own + tuple(self.sim_overrides), "Cell.sim_overrides")
+            changes = sim_changes(self.preset, self.controller_params().mi)  # a scheduled field follows the MI
+            return replaced(SimParams(), changes + own + tuple(self.sim_overrides), "Cell.sim_overrides")
         except ValueError as exc:
             raise ValueError(f"Cell.sim_overrides = {self.sim_overrides!r} is invalid: {exc}") from None
 

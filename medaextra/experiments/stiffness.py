@@ -6,57 +6,40 @@ At the slow end the winner forms a tetrapod only on soft joints
 on stiff ones. :data:`SPRING_SCHEDULE` joins the two: a spring per MI, interpolated linearly between knots
 (:func:`scheduled_spring`). Its cells (:func:`scheduled_cell`) are the winner's mechanism cells with that
 one :class:`~medaextra.sim.physics.SimParams` change, so each MI of a sweep reruns from the command line as
-``medaextra selforg --mechanism "Cruse's rules" --mi MI --sim-set actuation.spring_nm_per_rad=K``.
+``medaextra selforg --mechanism "Cruse's rules" --mi MI --sim-set actuation.spring_nm_per_rad=K``; the
+preset ``scheduled`` (:data:`medaextra.control.presets.REGISTRY`) is the same body, its cell at any MI
+resolving to the same parameters (``medaextra selforg --preset scheduled --mi MI``).
+
+The knots (:data:`~medaextra.control.presets.SPRING_SCHEDULE`, MI and N m/rad) are the book's choice from
+scans of Cruse's rules on 20 seeds x 20 s, the share of seeds in the class named (``medaextra selforg
+--mechanism "Cruse's rules" --mi MI --seeds 20 --seconds 20 --sim-set actuation.spring_nm_per_rad=K``): at MI
+0.04 and 0.05 a spring of 80 gives the tetrapod in 0.70 and 0.80 (the body's 200 none at MI 0.04, 12 seeds);
+at MI 0.065 80 gives the tripod in 0.65; at MI 0.08 the schedule's 107.9 the tripod in 0.75 (140 in 0.15); at
+MI 0.1 145 the tripod in 1.00 (median TCS 0.75; the body's 200 also 1.00, TCS 0.68); at MI 0.13 320 the
+tripod in 0.75 (TCS 0.80), where 200, 260 (15-s walks), 400 and 500 give 0.60, 0.70, 0.00 and 0.00.
 """
 
 from __future__ import annotations
 
-import math
-
-import numpy as np
 import pandas as pd
 
+from medaextra.control.presets import SPRING_SCHEDULE, scheduled_value
 from medaextra.experiments.coordination import mechanism_row
 from medaextra.experiments.selforg import Cell
 from medaextra.experiments.slow_end import on_springs
 from medaextra.experiments.targets import SPEED_CLASS_SHARE, class_fraction, mean_duty
 from medaextra.sim.physics import Actuation
-from medaextra.validation import invalid, is_real
-
-SPRING_SCHEDULE: tuple[tuple[float, float], ...] = ((0.065, 80.0), (0.1, 145.0), (0.13, 320.0))
-"""(MI, joint spring in N m/rad) knots, the book's choice from scans of Cruse's rules on 20 seeds x 20 s, the
-share of seeds in the class named (``medaextra selforg --mechanism "Cruse's rules" --mi MI --seeds 20
---seconds 20 --sim-set actuation.spring_nm_per_rad=K``): at MI 0.04 and 0.05 a spring of 80 gives the
-tetrapod in 0.70 and 0.80 (the body's 200 none at MI 0.04, 12 seeds); at MI 0.065 80 gives the tripod in
-0.65; at MI 0.08 the schedule's 107.9 the tripod in 0.75 (140 in 0.15); at MI 0.1 145 the tripod in 1.00
-(median TCS 0.75; the body's 200 also 1.00, TCS 0.68); at MI 0.13 320 the tripod in 0.75 (TCS 0.80), where
-200, 260 (15-s walks), 400 and 500 give 0.60, 0.70, 0.00 and 0.00. Soft up to the first knot, then stiffer
-with every step of MI, constant past the last knot."""
-
+from medaextra.validation import invalid
 
 def scheduled_spring(mi: float, schedule: tuple[tuple[float, float], ...] = SPRING_SCHEDULE) -> float:
     """The joint spring (N m/rad) of ``schedule`` at MI ``mi``: linear between the knots, the first knot's spring
-    below it and the last's above it. Knots: (MI, spring) pairs, MIs strictly rising, springs positive and
-    at most a rigid joint's (:class:`~medaextra.sim.physics.Actuation`'s bound)."""
-    mis, springs = _checked(schedule)
-    if not (is_real(mi) and math.isfinite(float(mi)) and mi > 0):
-        raise invalid("scheduled_spring", "mi", mi, "a positive finite number")
-    return float(np.interp(float(mi), mis, springs))
-
-
-def _checked(schedule) -> tuple[list[float], list[float]]:
-    try:
-        pairs = [(m, k) for m, k in schedule]
-    except (TypeError, ValueError):
-        pairs = None
-    if pairs is None or not all(is_real(m) and is_real(k) for m, k in pairs):
-        raise invalid("scheduled_spring", "schedule", schedule, "(MI, N m/rad) pairs of numbers")
-    mis, springs = [float(m) for m, _ in pairs], [float(k) for _, k in pairs]
-    if not mis or any(b <= a for a, b in zip(mis, mis[1:])) or not all(math.isfinite(m) and m > 0 for m in mis):
-        raise invalid("scheduled_spring", "schedule", schedule, "at least one knot, its MIs positive and strictly rising")
-    if not all(0.0 < k <= 1e5 for k in springs):
+    below it and the last's above it (:func:`~medaextra.control.presets.scheduled_value`). Knots: (MI, spring)
+    pairs, MIs strictly rising, springs positive and at most a rigid joint's (:class:`~medaextra.sim.physics.Actuation`'s
+    bound)."""
+    spring = scheduled_value(schedule, mi, "scheduled_spring")
+    if not all(0.0 < float(k) <= 1e5 for _, k in schedule):
         raise invalid("scheduled_spring", "schedule", schedule, "springs above 0 and at most 1e5 N m/rad")
-    return mis, springs
+    return spring
 
 
 def scheduled_cell(mi: float, seconds: float, schedule: tuple[tuple[float, float], ...] = SPRING_SCHEDULE) -> Cell:

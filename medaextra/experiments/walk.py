@@ -26,12 +26,13 @@ from medaextra.workers import run_parallel
 from medaextra.validation import (MAX_SECONDS, check_choice, check_finite, check_in_range, check_instance, check_int,
                                   invalid, replaced)
 
-def sim_for(preset: str, **changes) -> SimParams:
+def sim_for(preset: str, mi: float | None = None, **changes) -> SimParams:
     """The simulator the preset ``preset`` is meant for (its dotted SimParams changes in
     :data:`medaextra.control.presets.REGISTRY`, compliant joints for ``selforg`` and ``emergent``, compliant
-    feet for ``emergent``), with ``changes`` (SimParams fields) on top."""
+    feet for ``emergent``; a scheduled field, as the ``scheduled`` preset's joint spring, at the controller's
+    MI ``mi``, None: the preset's), with ``changes`` (SimParams fields) on top."""
     check_choice("sim_for", "preset", preset, PRESETS)
-    return replaced(SimParams(), sim_changes(preset) + tuple(changes.items()), "sim_for")
+    return replaced(SimParams(), sim_changes(preset, mi) + tuple(changes.items()), "sim_for")
 
 
 PERTURBATIONS: tuple[str, ...] = ("knock", "disable", "pulse")
