@@ -118,13 +118,14 @@ def test_the_pattern_glue_and_the_fore_legs_verdict():
 
 
 def test_the_adaptive_table_has_fixed_and_adaptive_rows_per_mi_then_the_dual_rate_learner():
-    fixed = {mi: result(5) for mi in E.CLASS_MIS}
-    adaptive = {mi: result(3) for mi in E.CLASS_MIS}
+    fixed = {mi: result(5 + k) for k, mi in enumerate(E.CLASS_MIS)}  # each MI its own share: 0.5, 0.6, 0.7
+    adaptive = {mi: result(2 + k) for k, mi in enumerate(E.CLASS_MIS)}  # 0.2, 0.3, 0.4
     table = R.adaptive_table(fixed, adaptive, result(1), 0.03, 0.1)
     assert list(table.index) == ["fixed alpha 0.03, MI 0.05", "error-budget gain, MI 0.05", "fixed alpha 0.03, MI 0.1",
                                  "error-budget gain, MI 0.1", "fixed alpha 0.03, MI 0.15", "error-budget gain, MI 0.15",
                                  "dual-rate learner (thesis), MI 0.1"]
-    assert table.loc["error-budget gain, MI 0.1", "locked on the shared pattern"] == 0.3
+    locked = table["locked on the shared pattern"].tolist()
+    assert locked == pytest.approx([0.5, 0.2, 0.6, 0.3, 0.7, 0.4, 0.1])  # each row its own cell
     g = R.adaptive_glue(adaptive[0.1], result(1))
     assert g["ad_score"] == (0.3, ".2f") and g["dual_score"] == (0.1, ".2f") and g["class_pct"] == "90%"
 
@@ -132,6 +133,10 @@ def test_the_adaptive_table_has_fixed_and_adaptive_rows_per_mi_then_the_dual_rat
 def test_recovery_cycles_targets_and_the_closing_numbers():
     robust = {"knock LF half a cycle": result(5), "RM disabled": result(5)}
     assert R.recovery_cycles(robust) == (None, None)  # no seed reports a recovery
+    back = [{"returned_cycles": c, "relocked_cycles": None} for c in (1.0, 2.0, 3.0, None, 9.0)] * 2
+    robust = {"knock LF half a cycle": result(5, contact_recovery=back),
+              "RM disabled": result(5, contact_recovery=[{"returned_cycles": None, "relocked_cycles": 4.0}] * 10)}
+    assert R.recovery_cycles(robust) == (2.5, 4.0)  # the knock's return over the seeds that did; the lost leg's relock
     targets = pd.DataFrame({"met": [True, False, True]}, index=["a", "b", "c"])
     assert R.targets_glue(targets) == {"n_met": (2, "d"), "n_targets": (3, "d"), "met_list": "a; c"}
     assert R.targets_glue(targets.assign(met=False))["met_list"] == "none"
@@ -142,6 +147,10 @@ def test_recovery_cycles_targets_and_the_closing_numbers():
     scan = {(a, r): result(10, n=20) for a in E.SCAN_ALPHAS for r in E.SCAN_RATIOS}
     g = R.closing_glue(scan, here, 0.5)
     assert g["g0_verdict"] == "scores as high (0.50)" and g["clean_worst"] == (pytest.approx(0.8), ".0%")
+    conv = here.agreement("measured").median_convergence_cycles
+    assert conv is not None and g["conv_s"] == f"{conv * 0.5:.0f}"  # cycles of a 0.5-s period, in seconds
+    none = result(0, n=20, clean_share=[1.0] * 6, contact_duty_factor=[0.6] * 6, commanded_duty_factor=[0.6] * 6)
+    assert R.closing_glue(scan, none, 0.5)["conv_s"] == "-"  # no seed converges
 
 
 def test_only_seeds_that_fell_may_lack_a_stance_share():

@@ -1,6 +1,8 @@
 """Chapter 9's glue: the settings, the foot-contact comparison, the Tegotae step and the summary, on
 synthetic seeds with known gaits and known clean shares."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -169,6 +171,9 @@ def test_lift_offs_per_cycle_skip_seeds_without_a_count_for_every_leg():
     c = cell([[1.0] * 6] * 3)
     steps = S.lift_offs_per_cycle({"a": c, "b": c})
     assert steps.shape == (6, 6) and np.allclose(steps, 1.0)  # a steady tripod: one lift-off per leg and cycle
+    gap = SelforgResult(params=c.params, seeds=[replace(c.seeds[0], measured=replace(
+        c.seeds[0].measured, steps_per_cycle=[1.0] * 5 + [None])), c.seeds[1]])
+    assert S.lift_offs_per_cycle({"a": gap}).shape == (1, 6)  # the seed without a count for LH is left out
     un = study.Unloading(trace=None, footfalls=np.zeros((1, 6)), stance_runs=np.array([1]), swing_runs=np.array([30]),
                          stance_short=0.9, swing_long=0.6)
     g = S.unloading_glue(un, {"a": c})
@@ -187,3 +192,7 @@ def test_the_sensitivity_verdict_counts_the_definitions_that_keep_the_direction(
 def test_class_names_are_the_majority_classes_on_either_events():
     assert S.class_names({"a": cell([[1.0] * 6] * 4), "b": cell([[1.0] * 6] * 4)}) == "tripod"
     assert S.class_names({"a": cell([[1.0] * 6] * 4, n_good=0, bad=scattered)}) == "none"
+    tripod = cell([[1.0] * 6] * 4)
+    wave_cmd = replace(tripod.seeds[0], commanded=replace(tripod.seeds[0].commanded, gait_class="wave"))
+    only_commanded = SelforgResult(params=tripod.params, seeds=[wave_cmd] * 4)  # measured: tripod; commanded: wave
+    assert S.class_names({"a": only_commanded}) == "tripod, wave"  # both kinds of events, in alphabetical order

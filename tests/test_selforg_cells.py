@@ -1,6 +1,6 @@
 """Chapter 9's cells (experiments.selforg_cells): each is the change it is named for, and a valid Cell."""
 
-import numpy as np
+import pytest
 
 from medaextra.body.trajectories import straight_line_trajectories
 from medaextra.control.cpg import period
@@ -8,7 +8,6 @@ from medaextra.control.presets import preset
 from medaextra.experiments import self_organization as S
 from medaextra.experiments import selforg, study
 from medaextra.experiments import selforg_cells as C
-from medaextra.experiments.walk import open_loop_walk
 from tests.test_self_organization import cell
 
 
@@ -66,9 +65,11 @@ def test_the_grid_is_every_pair_of_gains_and_its_rows_are_labelled():
     assert rows == {"alpha 0.02, g 0.01": "r"}
 
 
-def test_the_open_loop_tripod_is_the_strokes_at_the_presets_period():
+def test_the_open_loop_tripod_is_the_strokes_at_the_presets_period(monkeypatch):
     p, base, strokes = preset("selforg"), selforg.Cell(), straight_line_trajectories()
-    sim = base.sim_params()
-    got = C.open_loop_tripod(strokes, p, base, 1.0)
-    want = open_loop_walk(strokes, period(p.mi) * sim.control_dt_s, 1.0, params=sim)
-    np.testing.assert_array_equal(got.foot_force, want.foot_force)
+    seen = {}
+    monkeypatch.setattr(C, "open_loop_walk", lambda s, period_s, seconds, params: seen.update(
+        strokes=s, period_s=period_s, seconds=seconds, params=params) or "walk")
+    assert C.open_loop_tripod(strokes, p, base, 12.0) == "walk"
+    assert seen["strokes"] is strokes and seen["seconds"] == 12.0 and seen["params"] == base.sim_params()
+    assert seen["period_s"] == pytest.approx(period(p.mi) * 0.01)  # the CPG's period in 10-ms ticks, in s

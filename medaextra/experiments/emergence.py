@@ -280,7 +280,7 @@ def settle_text(settled: dict, budget: BudgetParams, tolerance: float = 0.02) ->
 def adaptive_row(result: SelforgResult) -> dict:
     """One row of the adaptive-gain table: the criterion, the class and its share, the final alpha, motion."""
     c, f = class_share(result)
-    return {"locked on the shared pattern": score(result), "canonical class": c or "-", "in it": f,
+    return {"locked on the shared pattern": score(result), "class": c or "-", "in it": f,
             "mean final alpha": float(result.alpha_final().mean()), "speed [BL/s]": result.aggregate["mean_speed_bl_s"],
             "falls": result.aggregate["falls"]}
 

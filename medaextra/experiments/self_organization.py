@@ -314,8 +314,8 @@ def grid_rows(grid: dict[tuple[float, float], SelforgResult]) -> dict[str, Selfo
 
 
 def lift_offs_per_cycle(cells: dict[str, SelforgResult]) -> np.ndarray:
-    """Every leg's measured lift-offs per commanded cycle, shape (n_seeds, 6), over the seeds of all ``cells``
-    that have one for every leg."""
+    """Every leg's measured lift-offs per commanded cycle, shape (n, 6): one row per seed of all ``cells`` together
+    that has a count for every leg (the others left out)."""
     return np.array([s.measured.steps_per_cycle for r in cells.values() for s in r.seeds
                      if s.measured.steps_per_cycle and None not in s.measured.steps_per_cycle])
 

@@ -30,7 +30,8 @@ ABLATIONS: dict[str, dict] = {
 
 ABLATION_COLUMNS: list[str] = ["commanded: locked", "commanded: cluster", "measured: locked", "measured: cluster",
                                "measured: majority class", "measured: in it", "speed [BL/s]", "falls"]
-"""The columns the ablation's table shows (one row per ablation: the nine rows need a narrow table)."""
+"""The columns the ablation's table shows (one row for the base and one per ablation: nine rows need a narrow
+table)."""
 
 
 def recovery_cells(long_s: float, very_long_s: float, neighbour: tuple[float, float]) -> dict[str, dict]:

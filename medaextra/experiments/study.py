@@ -104,8 +104,9 @@ def shown(table: pd.DataFrame, transpose: bool = True) -> pd.DataFrame:
     """A study table as the book shows it, narrow enough for the page's column: one column per cell and
     one row per measure (``transpose``; otherwise a column per measure), each measure named
     ``"view: measure"`` split into a two-level label (view, measure), so that the view ("commanded",
-    "measured") is written once for its measures; the measures of one view are kept together, the views in
-    the order they first appear. The values are the table's own."""
+    "measured") is written once for its measures (a measure without a view, such as ``"speed [BL/s]"``, has
+    the view ``""``); the measures of one view are kept together, the views in the order they first appear.
+    The values are the table's own."""
     out = table.T if transpose else table.copy()
     names = [str(n) for n in (out.index if transpose else out.columns)]
     split = [tuple(n.split(": ", 1)) if ": " in n else ("", n) for n in names]
