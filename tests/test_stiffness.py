@@ -106,3 +106,10 @@ def test_the_scheduled_preset_is_the_scheduled_cell_at_every_mi(mi):
     assert cell.sim_params().actuation.spring_nm_per_rad == K.scheduled_spring(mi)
     assert Cell(preset="scheduled", seconds=20.0, overrides=(("mi", mi),)).sim_params().actuation.spring_nm_per_rad \
         == K.scheduled_spring(mi)  # an MI set as an override is the MI the spring follows too
+
+
+def test_a_spring_set_on_the_cell_wins_over_the_schedule():
+    cell = Cell(preset="scheduled", mi=0.13, seconds=20.0, sim_overrides=(("actuation.spring_nm_per_rad", 50.0),))
+    assert cell.sim_params().actuation.spring_nm_per_rad == 50.0  # the cell's own change comes last
+    with pytest.raises(ValueError, match="Cell.mi"):
+        Cell(preset="scheduled", mi=-0.2, seconds=20.0)
