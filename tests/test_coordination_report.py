@@ -67,3 +67,46 @@ def test_the_weightings_are_chapter_10_s_and_the_normalised_one_and_the_pulse_gl
     assert all(m.shape == (6, 6) for m in w.values()) and np.allclose(w["normalised, back to front"].sum(axis=1), 1.0)
     glue = R.pulse_glue({"additive Tegotae": 0.01, "Tegotae on the phase": 0.3, "Cruse's rules": 0.0})
     assert glue == {"add_max": (0.01, ".3f"), "teg_max": (0.3, ".2f"), "cruse_max": (0.0, ".3f")}
+
+
+def test_the_coordinated_preset_is_cruse_s_rules():
+    assert R.same_controller()
+
+
+def test_leg_offsets_are_circular_per_leg_and_take_the_nearer_mirror_image():
+    from medaextra.analysis.gait import mirror_phases
+
+    tripod = np.array(TEMPLATES["tripod"])
+    moved = np.mod(tripod + np.array([0.3, 0.0, 0.0, -0.14, 0.0, 0.0]), 1.0)
+    off = R.leg_offsets(moved, tripod)
+    assert list(off) == ["RF", "RM", "RH", "LF", "LM", "LH"]
+    assert off["RF"] == pytest.approx(0.3) and off["LF"] == pytest.approx(0.14) and off["RM"] == pytest.approx(0.0, abs=1e-12)
+    assert tripod[3] == 0.0  # LF steps with LH: 0.04 early is 0.96, across the wrap
+    assert R.leg_offsets(np.mod(tripod - np.array([0, 0, 0, 0.04, 0, 0]), 1.0), tripod)["LF"] == pytest.approx(0.04)
+    mirrored = R.leg_offsets(mirror_phases(moved), tripod)  # the mirror image, matched as the mirror: sides swapped
+    assert mirrored["LF"] == pytest.approx(0.3) and mirrored["RF"] == pytest.approx(0.14) and max(mirrored.values()) == pytest.approx(0.3)
+    assert R.leg_offsets(None, tripod) is None and R.leg_offsets(tripod, None) is None
+
+
+def _friction_cells(cells, level_pattern, friction_pattern, locked):
+    level = SelforgResult(cells[E.HALF], [_seed(s, level_pattern, level_pattern) for s in range(1, 5)])
+    seeds = [_seed(s, friction_pattern, friction_pattern, locked=s <= locked) for s in range(1, 5)]
+    return level, {"friction 1.0": SelforgResult(cells[E.HALF], seeds)}
+
+
+def test_ground_numbers_read_the_second_pattern_and_the_legs_furthest_off(cells):
+    tripod = np.array(TEMPLATES["tripod"])
+    second = np.mod(tripod + np.array([0.3, 0.01, 0.0, -0.14, 0.02, 0.0]), 1.0)
+    level, perturbed = _friction_cells(cells, tripod, second, locked=3)
+    n = R.ground_numbers(level, perturbed)
+    assert n["locked"] == 0.75 and n["keeps"] == 0.0 and n["furthest"] == ["RF", "LF"]
+    assert n["offsets"]["RF"] == pytest.approx(0.3) and R.second_basin(n)
+    g = R.targets_glue(pd.DataFrame({"met": [True, False, True]}), n)
+    assert g["met"] == (2, "d") and g["n_goals"] == (3, "d") and g["fr_far"] == ("RF 0.30 and LF 0.14", None)
+    assert g["fr_locked"] == (0.75, ".2f") and g["fr_keeps"] == (0.0, ".2f")
+    # the same pattern kept is no second basin; nor a pattern that moves other legs, nor too few locked
+    assert not R.second_basin(R.ground_numbers(*_friction_cells(cells, tripod, tripod, locked=4)))
+    hind = np.mod(tripod + np.array([0.0, 0.0, 0.3, 0.0, 0.0, 0.0]), 1.0)
+    assert R.ground_numbers(*_friction_cells(cells, tripod, hind, locked=4))["furthest"][0] == "RH"
+    assert not R.second_basin(R.ground_numbers(*_friction_cells(cells, tripod, hind, locked=4)))
+    assert not R.second_basin(R.ground_numbers(*_friction_cells(cells, tripod, second, locked=1)))

@@ -176,3 +176,20 @@ def test_an_open_loop_walk_is_clear_of_falling_only_with_half_the_fall_tilt_to_s
 def test_the_open_loop_tripod_reports_its_largest_tilt():
     ol = E.open_loop_tripod(seconds=2.0)
     assert 0.0 < ol.max_tilt_deg < 90.0 and ol.clear_of_falling and ol.speed_bl_s > 0
+
+
+def test_the_open_loop_tripod_runs_on_the_simulator_of_the_body_named_at_its_mi(monkeypatch):
+    from medaextra.control.presets import SPRING_SCHEDULE
+
+    seen = []
+
+    def walk(trajectories, period_s, seconds, params):
+        seen.append(params)
+        raise StopIteration
+
+    monkeypatch.setattr(E, "open_loop_walk", walk)
+    for body in ("emergent", "scheduled"):
+        with pytest.raises(StopIteration):
+            E.open_loop_tripod(seconds=2.0, mi=SPRING_SCHEDULE[-1][0], body=body)
+    assert seen[0] == E.sim_for("emergent")
+    assert seen[1].actuation.spring_nm_per_rad == SPRING_SCHEDULE[-1][1] != seen[0].actuation.spring_nm_per_rad

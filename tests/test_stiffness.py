@@ -113,3 +113,37 @@ def test_a_spring_set_on_the_cell_wins_over_the_schedule():
     assert cell.sim_params().actuation.spring_nm_per_rad == 50.0  # the cell's own change comes last
     with pytest.raises(ValueError, match="Cell.mi"):
         Cell(preset="scheduled", mi=-0.2, seconds=20.0)
+
+
+def test_the_scheduled_control_is_chapter_10_s_body_uncoupled_on_the_scheduled_springs():
+    from medaextra.control.presets import preset, uncoupled
+
+    for mi in (0.04, 0.1, 0.13):
+        control = K.scheduled_control(mi, 20.0)
+        assert control.sim_params() == Cell(preset="scheduled", mi=mi).sim_params()
+        assert control.controller_params() == replace(uncoupled(preset("emergent")), mi=mi)
+        assert control.controller_params().coordination.rule == "none" and control.seconds == 20.0
+
+
+def test_the_robust_cells_are_the_winner_cells_of_the_scheduled_preset_and_its_control():
+    from medaextra.experiments.coordination import winner_cells
+
+    cells = K.robust_cells(0.1, 20.0)
+    assert list(cells)[-1] == "uncoupled control" and cells["uncoupled control"] == K.scheduled_control(0.1, 20.0)
+    for name, cell in winner_cells(10.0, preset="scheduled").items():
+        assert canonical_params(cells[name]) == canonical_params(replace(cell, seconds=20.0))
+    assert cells["knock"].perturbation == (("knock", "LF", 10.0),)  # halfway through the walk
+    assert cells["friction 1.0"].sim_params().actuation.spring_nm_per_rad == K.scheduled_spring(0.1)
+
+
+def test_the_cost_ratio_is_the_median_seed_s_over_the_open_loop_tripod_s_on_the_same_springs(monkeypatch):
+    seen = {}
+
+    def tripod(seconds, mi=None, body="emergent"):
+        seen.update(seconds=seconds, mi=mi, body=body)
+        return type("OpenLoop", (), {"cost_of_transport": 2.0})()
+
+    monkeypatch.setattr(K, "open_loop_tripod", tripod)
+    result = SelforgResult(K.scheduled_cell(0.1, 20.0), [_seed(s, TRIPOD, TRIPOD) for s in range(1, 4)])
+    assert K.cot_ratio(result, 0.1, 20.0) == pytest.approx(1.5)  # every seed 3.0 (tests.test_slow_end._seed)
+    assert seen == {"seconds": 20.0, "mi": 0.1, "body": "scheduled"}

@@ -10,12 +10,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from medaextra.analysis.gait import CLASS_DISTANCE_MAX
+from medaextra.analysis.gait import CLASS_DISTANCE_MAX, mirror_phases
 from medaextra.control.coordination import CoordinationParams
 from medaextra.control.feedback import FeedbackParams
-from medaextra.experiments.coordination import model_misses
+from medaextra.experiments.coordination import mechanism_cell, model_misses
+from medaextra.experiments.emergence import keeps_pattern
+from medaextra.experiments.selforg import Cell
 from medaextra.experiments.study import locked_share
 from medaextra.experiments.targets import majority_text, mean_duty, pattern_report, template_error
+from medaextra.legs import LEGS
 
 DESIGN: tuple = ("Cruse, noise-free design", 0.1)
 CRUSE: tuple = ("Cruse's rules", 0.1)
@@ -105,3 +108,49 @@ def table_glue(table, mis) -> dict:
     return {"cruse_locked": (win["locked"], ".2f"), "cruse_class": (win["in class"], ".2f"), "add_locked": (add["locked"], ".2f"),
             "cruse_class_name": (win["class"], None), "cruse_conv": (win["convergence [cycles]"], ".1f"),
             "control_class": (max(table.loc[("uncoupled control", mi), "in class"] for mi in mis), ".2f")}
+
+
+def same_controller() -> bool:
+    """Whether the preset ``coordinated`` runs the controller of the mechanism "Cruse's rules"."""
+    return Cell(preset="coordinated").controller_params() == mechanism_cell(CRUSE[0]).controller_params()
+
+
+def leg_offsets(pattern, reference) -> dict[str, float] | None:
+    """Per leg, the circular distance (cycles) of its lift-off phase in ``pattern`` from its phase in
+    ``reference`` (both (6,) relative to LH), the pattern's mirror image taken when it lies nearer as a
+    whole (as :func:`~medaextra.experiments.emergence.keeps_pattern` allows); None if either is missing."""
+    if pattern is None or reference is None:
+        return None
+    ref = np.asarray(reference, float)
+
+    def off(p):
+        return np.abs(np.mod(np.asarray(p, float) - ref + 0.5, 1.0) - 0.5)
+
+    best = min((off(pattern), off(mirror_phases(pattern))), key=lambda d: d.max())
+    return dict(zip(LEGS, (float(x) for x in best)))
+
+
+def ground_numbers(reference, perturbed: dict, cell: str = "friction 1.0", n_far: int = 2) -> dict:
+    """The perturbed ``cell`` (of :func:`~medaextra.experiments.coordination.winner_cells`, run) beside the
+    level floor's ``reference`` result: ``locked``, its share of seeds locked (measured footfalls); ``keeps``,
+    the share on the reference's shared pattern; ``offsets``, :func:`leg_offsets` of its shared pattern from
+    the reference's; ``furthest``, the ``n_far`` legs furthest from their places (empty without a pattern)."""
+    r = perturbed[cell]
+    offsets = leg_offsets(r.cluster_mean("measured"), reference.cluster_mean("measured"))
+    far = sorted(offsets, key=offsets.get, reverse=True)[:n_far] if offsets else []
+    return {"cell": cell, "locked": r.agreement("measured").fraction_locked,
+            "keeps": keeps_pattern(r, reference.cluster_mean("measured")), "offsets": offsets, "furthest": far}
+
+
+def second_basin(numbers: dict, legs=("RF", "LF")) -> bool:
+    """Whether :func:`ground_numbers` show a second pattern: at least half the seeds locked, at most a quarter
+    on the level floor's pattern, and ``legs`` (the fore legs) the furthest from their places."""
+    return numbers["locked"] >= 0.5 and numbers["keeps"] <= 0.25 and set(numbers["furthest"]) == set(legs)
+
+
+def targets_glue(goals, ground: dict) -> dict:
+    """The target table's counts (``met``, ``n_goals``) and :func:`ground_numbers` as the prose names them
+    (``fr_locked``, ``fr_keeps``, ``fr_far``: "RF 0.30 and LF 0.14")."""
+    far = " and ".join(f"{leg} {ground['offsets'][leg]:.2f}" for leg in ground["furthest"]) or "none"
+    return {"met": (int(goals["met"].sum()), "d"), "n_goals": (len(goals), "d"),
+            "fr_locked": (ground["locked"], ".2f"), "fr_keeps": (ground["keeps"], ".2f"), "fr_far": (far, None)}

@@ -177,12 +177,13 @@ class OpenLoop:
         return not self.fell and self.max_tilt_deg < FALL_TILT_DEG / 2
 
 
-def open_loop_tripod(seconds: float = SECONDS, mi: float | None = None) -> OpenLoop:
+def open_loop_tripod(seconds: float = SECONDS, mi: float | None = None, body: str = "emergent") -> OpenLoop:
     """The emergent preset's step cycle (its stance share and CPG period at ``mi``) replayed open loop
-    in a tripod, on the preset's simulator."""
+    in a tripod, on the simulator of the preset ``body`` at that MI (default the emergent preset's own;
+    ``"scheduled"``: the joint springs of the spring schedule at ``mi``)."""
     p = preset("emergent") if mi is None else replace(preset("emergent"), mi=mi)
     trace = open_loop_walk(straight_line_trajectories(duty=p.stance_duty), period_s=p.period_s, seconds=seconds,
-                           params=sim_for("emergent"))
+                           params=sim_for(body, mi=p.mi))
     m = trace.metrics()
     return OpenLoop(speed_bl_s=float(trace.speed_bl_s), cost_of_transport=m["cost_of_transport"], fell=bool(m["fell"]),
                     max_tilt_deg=max(m["max_roll_deg"], m["max_pitch_deg"]))

@@ -21,13 +21,16 @@ tripod in 0.75 (TCS 0.80), where 200, 260 (15-s walks), 400 and 500 give 0.60, 0
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pandas as pd
 
 from medaextra.control.presets import SPRING_SCHEDULE, scheduled_value
-from medaextra.experiments.coordination import mechanism_row
+from medaextra.experiments.coordination import mechanism_row, winner_cells
+from medaextra.experiments.emergence import open_loop_tripod
 from medaextra.experiments.selforg import Cell
 from medaextra.experiments.slow_end import on_springs
-from medaextra.experiments.targets import SPEED_CLASS_SHARE, class_fraction, mean_duty
+from medaextra.experiments.targets import SPEED_CLASS_SHARE, class_fraction, mean_duty, ratio
 from medaextra.sim.physics import Actuation
 from medaextra.validation import invalid
 
@@ -46,6 +49,30 @@ def scheduled_cell(mi: float, seconds: float, schedule: tuple[tuple[float, float
     """The winner (the mechanism "Cruse's rules") at MI ``mi`` on walks of ``seconds``, its joint spring
     :func:`scheduled_spring` of ``mi``."""
     return on_springs(mi, seconds, scheduled_spring(mi, schedule))
+
+
+def scheduled_control(mi: float, seconds: float, schedule: tuple[tuple[float, float], ...] = SPRING_SCHEDULE) -> Cell:
+    """The uncoupled control on the scheduled body at MI ``mi``: the ``emergent`` preset at alpha 0 (every
+    coupling between the legs off, :func:`~medaextra.control.presets.uncoupled`) on the joint spring
+    :func:`scheduled_spring` of ``mi``, the simulator of ``Cell(preset="scheduled", mi=mi)``. (The preset
+    ``scheduled`` at alpha 0 is the preset itself: Cruse's rules feed no load into the CPGs.)"""
+    return Cell(preset="emergent", alpha=0.0, mi=mi, seconds=seconds,
+                sim_overrides=(("actuation.spring_nm_per_rad", scheduled_spring(mi, schedule)),))
+
+
+def robust_cells(mi: float, seconds: float) -> dict[str, Cell]:
+    """The preset ``scheduled`` perturbed at MI ``mi`` on walks of ``seconds`` (the cells of
+    :func:`~medaextra.experiments.coordination.winner_cells`, perturbed halfway), and its
+    ``"uncoupled control"`` (:func:`scheduled_control`)."""
+    cells = {k: replace(c, mi=mi, seconds=seconds) for k, c in winner_cells(seconds / 2, preset="scheduled").items()}
+    return {**cells, "uncoupled control": scheduled_control(mi, seconds)}
+
+
+def cot_ratio(result, mi: float, seconds: float) -> float | None:
+    """The median cost of transport of a scheduled cell's seeds (``result``, at MI ``mi``) over the open-loop
+    tripod's on the same springs (:func:`~medaextra.experiments.emergence.open_loop_tripod`, ``seconds`` s)."""
+    tripod = open_loop_tripod(seconds, mi=mi, body="scheduled")
+    return ratio(mechanism_row(result)["CoT"], tripod.cost_of_transport)
 
 
 SHOWN: tuple[str, ...] = ("spring [N m/rad]", "locked", "class", "in class", "convergence [cycles]", "TCS", "duty",
