@@ -78,7 +78,7 @@ def test_cruse_rule1_holds_the_leg_in_front_of_a_swinging_leg():
     lm = LEGS.index("LM")
     prev = psi.copy()
     prev[lm] = 0.6 - 1e-4  # about to lift off
-    out, moved, _, _, held = K.coordinated(prev, prev + DT / PERIOD, DUTY, np.ones(6), np.zeros(6), np.ones(6, bool),
+    out, moved, _, _, held, _ = K.coordinated(prev, prev + DT / PERIOD, DUTY, np.ones(6), np.zeros(6), np.ones(6, bool),
                                            np.zeros(6), PERIOD, DT, p)
     assert out[lm] == prev[lm] and moved[lm] and held[lm] == DT
 
@@ -87,7 +87,7 @@ def test_cruse_rule1_hold_ends_after_the_timeout():
     p = K.CoordinationParams(rule="cruse", rule1_contralateral=False, hold_timeout_s=0.05)
     psi = np.full(6, 0.3)
     psi[LEGS.index("LH")], psi[LEGS.index("LM")] = 0.8, 0.6 - 1e-4
-    out, _, _, _, held = K.coordinated(psi, psi + DT / PERIOD, DUTY, np.ones(6), np.zeros(6), np.ones(6, bool),
+    out, _, _, _, held, _ = K.coordinated(psi, psi + DT / PERIOD, DUTY, np.ones(6), np.zeros(6), np.ones(6, bool),
                                        np.full(6, 0.05), PERIOD, DT, p)
     assert out[LEGS.index("LM")] > 0.6 and held[LEGS.index("LM")] == 0
 
@@ -135,7 +135,7 @@ def test_reset_fires_once_per_touch_down():
     lp, armed, held = np.zeros(6), np.ones(6, bool), np.zeros(6)
     fired = []
     for load in [0.0, 1.0, 1.0, 1.0]:
-        out, moved, lp, armed, held = K.coordinated(psi, psi + 0.001, DUTY, np.full(6, load), lp, armed, held,
+        out, moved, lp, armed, held, _ = K.coordinated(psi, psi + 0.001, DUTY, np.full(6, load), lp, armed, held,
                                                     PERIOD, DT, p)
         fired.append(bool(moved[0] and out[0] == 0.0))
     assert fired == [False, False, True, False]  # low-passed 0, 0.2, 0.36 (>= 0.25: reset), then disarmed
@@ -171,3 +171,87 @@ def test_controller_runs_a_phase_mechanism_only_after_the_feedback_onset():
         if t <= params.learning_start_s:
             np.testing.assert_array_equal(s1.o, s2.o)
     assert not np.array_equal(s1.o, s2.o)
+
+
+def test_with_every_leg_present_the_neighbours_are_the_body_s():
+    from medaextra.legs import ANTERIOR, CONTRALATERAL, POSTERIOR
+
+    for present in (None, np.ones(6, bool)):
+        a, p, c = K.neighbour_matrices(present)
+        assert a is ANTERIOR and p is POSTERIOR and c is CONTRALATERAL
+
+
+def test_without_the_middle_legs_fore_and_hind_legs_are_neighbours():
+    present = np.array([leg not in ("RM", "LM") for leg in LEGS])
+    a, p, c = K.neighbour_matrices(present)
+    i = LEGS.index
+    assert a[i("RH"), i("RF")] == 1 and a[i("LH"), i("LF")] == 1 and a.sum() == 2  # the hind legs' leg in front
+    np.testing.assert_array_equal(p, a.T)
+    assert c[i("RF"), i("LF")] == 1 and c[i("RH"), i("LH")] == 1 and c.sum() == 4  # the middle legs' pair is gone
+    a, p, c = K.neighbour_matrices(np.array([leg != "RF" for leg in LEGS]))  # one fore leg lost
+    assert a[i("RM"), :].sum() == 0 and a[i("RH"), i("RM")] == 1 and a.sum() == 3
+    assert c[i("LF"), :].sum() == 0 and c[:, i("RF")].sum() == 0 and c.sum() == 4
+
+
+def test_a_leg_without_load_for_a_cycle_is_lost_to_the_rules_and_comes_back_with_load():
+    p = K.CoordinationParams(rule="cruse", rule1_contralateral=False)
+    rh, rm = LEGS.index("RH"), LEGS.index("RM")
+    psi = np.full(6, 0.3)
+    psi[rh] = 0.8  # RH swings: it holds RM at the end of its stance (rule 1) while the rules see it
+    psi[rm] = 0.6 - 1e-4
+    load = np.ones(6)
+    load[rh] = 0.0
+
+    def tick(unloaded, load=load):
+        out, _, _, _, _, unloaded = K.coordinated(psi, psi + DT / PERIOD, DUTY, load, np.zeros(6), np.ones(6, bool),
+                                                  np.zeros(6), PERIOD, DT, p, unloaded)
+        return out, unloaded
+
+    out, unloaded = tick(np.zeros(6))
+    assert out[rm] == psi[rm] and unloaded[rh] == DT and unloaded[rm] == 0.0  # held; RH's time without load runs
+    out, unloaded = tick(np.full(6, PERIOD))  # RH has carried nothing for a whole cycle: lost, RM lifts off
+    assert out[rm] > psi[rm]
+    out, unloaded = tick(np.full(6, PERIOD), load=np.ones(6))  # RH loaded again: back, and holding RM
+    assert out[rm] == psi[rm] and unloaded[rh] == 0.0
+    never = replace(p, absent_after_cycles=0.0)
+    out, *_ = K.coordinated(psi, psi + DT / PERIOD, DUTY, load, np.zeros(6), np.ones(6, bool), np.zeros(6), PERIOD,
+                            DT, never, np.full(6, 10 * PERIOD))
+    assert out[rm] == psi[rm]  # 0: never lost
+    out, _, _, _, _, none = K.coordinated(psi, psi + DT / PERIOD, DUTY, load, np.zeros(6), np.ones(6, bool),
+                                          np.zeros(6), PERIOD, DT, p)
+    assert out[rm] == psi[rm] and none is None  # without the time (the reduced model): no leg is ever lost
+
+
+@pytest.mark.parametrize("field,value", [("absent_after_cycles", -1.0), ("absent_after_cycles", 101.0),
+                                         ("absent_load", -0.1), ("absent_load", float("nan"))])
+def test_bad_lost_leg_settings_are_refused_naming_them(field, value):
+    with pytest.raises(ValueError, match=field):
+        K.CoordinationParams(**{field: value})
+
+
+@pytest.mark.slow
+def test_on_the_ground_no_leg_of_the_winner_is_ever_lost_and_a_folded_leg_is():
+    from medaextra.experiments.coordination import winner_cells
+    from medaextra.experiments.selforg import Cell
+    from medaextra.experiments.walk import walk
+
+    class Longest:
+        def __init__(self):
+            self.unloaded, self.period = np.zeros(6), None
+
+        def before(self, k, t, sim, policy):
+            st = policy.controller.state
+            if st is not None and st.unloaded_s is not None:
+                self.unloaded = np.maximum(self.unloaded, st.unloaded_s)
+                self.period = policy.controller.model.period_s
+
+        def after(self, k, t, sim, obs):
+            pass
+
+    for cell, lost in ((Cell(preset="scheduled", seconds=8.0), ()),
+                       (replace(winner_cells(4.0, preset="scheduled")["one leg off"], seconds=8.0), ("RF",))):
+        longest = Longest()
+        walk(cell.controller_params(), seconds=8.0, seed=1, sim=cell.sim_params(), perturbations=cell.perturbations(),
+             hooks=(longest,))
+        gone = [leg for leg, s in zip(LEGS, longest.unloaded) if s >= cell.controller_params().coordination.absent_after_cycles * longest.period]
+        assert gone == list(lost), (longest.unloaded, longest.period)

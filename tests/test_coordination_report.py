@@ -101,12 +101,64 @@ def test_ground_numbers_read_the_second_pattern_and_the_legs_furthest_off(cells)
     n = R.ground_numbers(level, perturbed)
     assert n["locked"] == 0.75 and n["keeps"] == 0.0 and n["furthest"] == ["RF", "LF"]
     assert n["offsets"]["RF"] == pytest.approx(0.3) and R.second_basin(n)
-    g = R.targets_glue(pd.DataFrame({"met": [True, False, True]}), n)
+    lost = {name: {"relocked": 0.5, "cycles": None if name == "one leg off" else 3.0, "trot": 0.25}
+            for name in ("middle legs off", "middle legs off, not skipped", "one leg off")}
+    g = R.targets_glue(pd.DataFrame({"met": [True, False, True]}), n, lost)
     assert g["met"] == (2, "d") and g["n_goals"] == (3, "d") and g["fr_far"] == ("RF 0.30 and LF 0.14", None)
     assert g["fr_locked"] == (0.75, ".2f") and g["fr_keeps"] == (0.0, ".2f")
+    assert g["ml_cycles"] == ("3.0", None) and g["ol_cycles"] == ("-", None) and g["ms_trot"] == (0.25, ".2f")
     # the same pattern kept is no second basin; nor a pattern that moves other legs, nor too few locked
     assert not R.second_basin(R.ground_numbers(*_friction_cells(cells, tripod, tripod, locked=4)))
     hind = np.mod(tripod + np.array([0.0, 0.0, 0.3, 0.0, 0.0, 0.0]), 1.0)
     assert R.ground_numbers(*_friction_cells(cells, tripod, hind, locked=4))["furthest"][0] == "RH"
     assert not R.second_basin(R.ground_numbers(*_friction_cells(cells, tripod, hind, locked=4)))
     assert not R.second_basin(R.ground_numbers(*_friction_cells(cells, tripod, second, locked=1)))
+
+
+def _lost_cell(cells, finals, relocked):
+    """A lost-leg cell whose seeds end on ``finals`` (phase vectors, None for a lost leg), relocking after
+    ``relocked`` cycles (None: never)."""
+    from dataclasses import replace
+
+    seeds = []
+    for k, (final, cycles) in enumerate(zip(finals, relocked)):
+        s = _seed(k + 1, np.nan_to_num(R.TROT), np.nan_to_num(R.TROT))
+        rec = {"relocked_cycles": cycles, "final_phases": final}
+        seeds.append(replace(s, measured=replace(s.measured, recovery=rec)))
+    return SelforgResult(cells[E.HALF], seeds)
+
+
+def test_the_lost_leg_numbers_count_relocks_and_trots_over_every_seed(cells):
+    trot = [0.02, None, 0.5, 0.47, None, 0.0]
+    mirror = [0.0, None, 0.52, 0.5, None, 0.0]
+    other = [0.3, None, 0.5, 0.8, None, 0.0]
+    one_off = [None, 0.05, 0.4, 0.1, 0.42, 0.0]
+    perturbed = {"middle legs off": _lost_cell(cells, [trot, mirror, trot, trot], [3, 2, None, None]),
+                 "middle legs off, not skipped": _lost_cell(cells, [other, other, trot, other], [None] * 4),
+                 "one leg off": _lost_cell(cells, [one_off] * 4, [None] * 4)}
+    n = R.lost_leg_numbers(perturbed)
+    assert n["middle legs off"] == {"relocked": 0.5, "cycles": 2.5, "trot": 1.0}
+    other_end = R.lost_leg_numbers({**perturbed, "middle legs off": _lost_cell(cells, [trot, other, other, other], [3] * 4)})
+    assert other_end["middle legs off"]["trot"] == 0.25  # a relock on another pattern is no trot
+    assert n["middle legs off, not skipped"] == {"relocked": 0.0, "cycles": None, "trot": 0.25}
+    assert n["one leg off"]["relocked"] == 0.0 and n["one leg off"]["trot"] == 0.0  # RF lost: no trot to read
+    assert R.trot_after_middle_loss(n)
+    assert not R.trot_after_middle_loss({**n, "middle legs off, not skipped": {**n["middle legs off"]}})
+    assert not R.trot_after_middle_loss({**n, "middle legs off": {**n["middle legs off"], "cycles": 6.0}})
+    assert not R.trot_after_middle_loss({**n, "middle legs off": {**n["middle legs off"], "relocked": 0.2}})
+    assert not R.trot_after_middle_loss({**n, "middle legs off": {**n["middle legs off"], "trot": 0.5}})
+
+
+def test_cruse_apart_compares_the_class_shares_of_cruse_and_additive_tegotae_at_mi_0_1():
+    def table(add, win):
+        rows = {("Cruse's rules", 0.1): win, ("additive Tegotae", 0.1): add, ("uncoupled control", 0.1): 0.0}
+        t = pd.DataFrame({k: {"in class": v, "class": "-", "locked": v, "convergence [cycles]": 1.0} for k, v in rows.items()}).T
+        t["in class"] = t["in class"].astype(float)
+        return t
+
+    assert R.cruse_apart(table(0.0, 1.0), 12) and not R.cruse_apart(table(0.4, 0.6), 12)
+    assert not R.cruse_apart(table(1.0, 0.0), 12)  # the other way round is no win
+    g = R.table_glue(table(0.0, 1.0), (0.1,), True, 12)
+    assert g["cruse_verdict"] == ("Over 12 seeds the two class shares are apart by more than chance.", None)
+    assert "not apart" in R.table_glue(table(0.4, 0.6), (0.1,), False, 12)["cruse_verdict"][0]
+    assert "cruse_verdict" not in R.table_glue(table(0.4, 0.6), (0.1,))

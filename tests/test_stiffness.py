@@ -130,6 +130,10 @@ def test_the_robust_cells_are_the_winner_cells_of_the_scheduled_preset_and_its_c
 
     cells = K.robust_cells(0.1, 20.0)
     assert list(cells)[-1] == "uncoupled control" and cells["uncoupled control"] == K.scheduled_control(0.1, 20.0)
+    seen = cells.pop(K.NOT_SKIPPED)  # the middle legs off, the rules never skipping a lost leg: one field apart
+    assert seen.controller_params() == replace(cells["middle legs off"].controller_params(), coordination=replace(
+        cells["middle legs off"].controller_params().coordination, absent_after_cycles=0.0))
+    assert cells["middle legs off"].controller_params().coordination.absent_after_cycles > 0
     for name, cell in winner_cells(10.0, preset="scheduled").items():
         assert canonical_params(cells[name]) == canonical_params(replace(cell, seconds=20.0))
     assert cells["knock"].perturbation == (("knock", "LF", 10.0),)  # halfway through the walk

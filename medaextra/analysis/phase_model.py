@@ -99,7 +99,7 @@ def simulate(model: PhaseModel, starts: np.ndarray, seconds: float,
         if jitter:
             free = free + rng.normal(0.0, jitter, psi.shape)
         if model.coordination.active:
-            psi, _, lp, armed, held = coordinated(psi, np.mod(free, 1.0), duty, load, lp, armed, held,
+            psi, _, lp, armed, held, _ = coordinated(psi, np.mod(free, 1.0), duty, load, lp, armed, held,
                                                   model.period_s, model.dt_s, model.coordination)
         else:
             psi = np.mod(free, 1.0)

@@ -34,15 +34,8 @@ from medaextra.body.robot import RobotGeometry
 from medaextra.body.trajectories import STRAIGHT_DUTY
 from medaextra.control.coordination import CoordinationParams, Orbit, coordinated
 from medaextra.control.cpg import MIN_OSCILLATING_MI, CPGParams, limit_cycle, period, so2_step
-from medaextra.control.feedback import (
-    FeedbackParams,
-    ForceParams,
-    GateParams,
-    cpg_input,
-    filtered_force,
-    gate,
-    lowered,
-)
+from medaextra.control.feedback import (FeedbackParams, ForceParams, GateParams, cpg_input, filtered_force, gate,
+                                        lowered)
 from medaextra.control.forward_model import ForwardModelParams, contact_error, forward_model_step
 from medaextra.control.learning import BudgetParams, DualRateParams, budget_step, dual_rate_step
 from medaextra.control.networks import NETWORKS, ONLINE_KERNELS, network_for, online_denominators
@@ -252,6 +245,7 @@ class ControllerState:
     load_lp: np.ndarray | None = None  # (6,) the phase mechanism's: low-passed load, reset armed (bool), s held
     armed: np.ndarray | None = None
     rule_held_s: np.ndarray | None = None
+    unloaded_s: np.ndarray | None = None  # (6,) s each leg has carried no load (the rules skip a lost leg)
 
 
 @dataclass(frozen=True)
@@ -290,7 +284,8 @@ def initial_state(params: ControllerParams, model: ControllerModel, rng: np.rand
     z = np.zeros(6)
     return ControllerState(o=o, a=np.zeros((6, 2)), lp=z.copy(), k_fast=z.copy(), k_slow=z.copy(), error_mean=z.copy(), alpha=z.copy(),
                            force_buffer=np.zeros((6, params.force.window)), hold_time=z.copy(), stand_sum=z.copy(),
-                           scale=model.scale.copy(), load_lp=z.copy(), armed=np.ones(6, bool), rule_held_s=z.copy())
+                           scale=model.scale.copy(), load_lp=z.copy(), armed=np.ones(6, bool), rule_held_s=z.copy(),
+                           unloaded_s=z.copy())
 
 
 def controller_step(state: ControllerState, inputs: Sensing, model: ControllerModel,
@@ -312,7 +307,7 @@ def controller_step(state: ControllerState, inputs: Sensing, model: ControllerMo
     feedback = cpg_input(drive, state.a)
     o, a = so2_step(state.o, model.cpg, feedback)
     hold_time = state.hold_time
-    load_lp, armed, rule_held = state.load_lp, state.armed, state.rule_held_s
+    load_lp, armed, rule_held, unloaded = state.load_lp, state.armed, state.rule_held_s, state.unloaded_s
     gated = params.gate.mode != "none" and t > params.targets_start_s
     coordinating = params.coordination.active and t > params.learning_start_s
     if gated or coordinating:
@@ -321,9 +316,9 @@ def controller_step(state: ControllerState, inputs: Sensing, model: ControllerMo
         o, a, hold_time = gate(state.o, state.a, state.hold_time, o, a, phase_prev, phase_new, raw > model.threshold_n,
                                model.duty, model.start_state, params.gate, model.dt_s)
     if coordinating:
-        psi, moved, load_lp, armed, rule_held = coordinated(
+        psi, moved, load_lp, armed, rule_held, unloaded = coordinated(
             phase_prev, model.network.phase(o) if gated else phase_new, model.duty, f_tilde, load_lp, armed,
-            rule_held, model.period_s, model.dt_s, params.coordination)
+            rule_held, model.period_s, model.dt_s, params.coordination, unloaded)
         if moved.any():
             placed = model.orbit.at(psi)
             o = np.where(moved[:, None], placed, o)
@@ -345,7 +340,7 @@ def controller_step(state: ControllerState, inputs: Sensing, model: ControllerMo
             alpha = np.full(6, float(params.alpha))
     new = ControllerState(o=o, a=a, lp=lp, k_fast=kf, k_slow=ks, error_mean=e_mean, alpha=alpha, force_buffer=buf,
                           hold_time=hold_time, stand_sum=stand_sum, scale=scale, stand_n=stand_n, load_lp=load_lp,
-                          armed=armed, rule_held_s=rule_held)
+                          armed=armed, rule_held_s=rule_held, unloaded_s=unloaded)
     return new, StepOutput(targets=targets, fp=out[:, 3], predicted=g, contact=contact, error=err,
                            force_bar=f_bar, force_tilde=f_tilde, feedback=feedback)
 

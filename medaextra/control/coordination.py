@@ -24,6 +24,12 @@ Mechanisms (``CoordinationParams.rule``, one entry of :data:`RULES` each):
 ``tegotae+cruse``
     Both: the Tegotae shift, then Cruse's rate and hold.
 
+Cruse's rules skip a lost leg: one that has carried no load (normalised load at most ``absent_load``) for
+``absent_after_cycles`` CPG periods sends and receives nothing, and its neighbours in front and behind on
+its side become each other's neighbours (:func:`neighbour_matrices`), so that with both middle legs gone
+the fore and hind legs are coupled directly. A leg walking on the ground carries load every cycle, so
+this acts only on a leg that has lost its ground (folded up, say).
+
 Independently of the rule, ``reset=True`` sets a leg to touch-down (``psi = 0``) when its low-passed
 load rises through ``reset_up`` in the second half of its swing; it re-arms once the load has fallen
 below ``reset_down`` (hysteresis, so one touch-down resets once).
@@ -37,7 +43,7 @@ from typing import Literal
 import numpy as np
 
 from medaextra.control.cpg import limit_cycle
-from medaextra.legs import ANTERIOR, CONTRALATERAL, POSTERIOR
+from medaextra.legs import ANTERIOR, CONTRALATERAL, POSTERIOR, SEGMENT_INDEX, SIDE_SIGN
 from medaextra.validation import check_bool, check_choice, check_in_range
 
 RULES: tuple[str, ...] = ("none", "tegotae", "cruse", "tegotae+cruse")
@@ -85,6 +91,9 @@ class CoordinationParams:
         Touch-down phase reset with hysteresis (see the module docstring).
     reset_up, reset_down : float
         Load thresholds (normalised load, low-passed ``0.2 new + 0.8 old``) of the reset and its re-arming.
+    absent_after_cycles, absent_load : float
+        ``cruse``: a leg whose normalised load has stayed at most ``absent_load`` for ``absent_after_cycles``
+        CPG periods is lost to the rules until it carries load again (0: never).
     """
 
     rule: Literal["none", "tegotae", "cruse", "tegotae+cruse"] = "none"
@@ -105,6 +114,8 @@ class CoordinationParams:
     reset: bool = False
     reset_up: float = 0.25  # Sun et al. 2021 (second-hand): low-passed load crossing 0.25 upward
     reset_down: float = 0.1  # the book's choice: re-armed once the foot is nearly unloaded
+    absent_after_cycles: float = 1.0  # the book's choice: a whole step cycle without load
+    absent_load: float = 0.1  # the book's choice: a tenth of the leg's standing load
 
     def __post_init__(self) -> None:
         owner = "CoordinationParams"
@@ -121,6 +132,8 @@ class CoordinationParams:
         check_bool(owner, "reset", self.reset)
         check_in_range(owner, "reset_up", self.reset_up, 0.0, 10.0, low_open=True)
         check_in_range(owner, "reset_down", self.reset_down, 0.0, 10.0)
+        check_in_range(owner, "absent_after_cycles", self.absent_after_cycles, 0.0, 100.0)
+        check_in_range(owner, "absent_load", self.absent_load, 0.0, 10.0)
         if self.reset_down >= self.reset_up:
             raise ValueError(f"CoordinationParams.reset_down = {self.reset_down!r} is invalid: must be below "
                              f"reset_up ({self.reset_up!r}), or the reset never re-arms")
@@ -202,8 +215,24 @@ def tegotae_shift(psi: np.ndarray, duty: np.ndarray, load: np.ndarray, period_s:
     return dtheta * np.where(psi < duty, duty, 1.0 - duty) / np.pi
 
 
+def neighbour_matrices(present: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(ANTERIOR, POSTERIOR, CONTRALATERAL)`` (6, 6) among the legs ``present`` (6,) bool (None: all):
+    a leg's leg in front (behind) is the nearest present leg in front of (behind) it on its side, its
+    partner counts only if both are present, and a leg not present has no neighbours. With every leg
+    present they are :data:`medaextra.legs.ANTERIOR`, ``POSTERIOR`` and ``CONTRALATERAL`` themselves."""
+    if present is None or np.all(present):
+        return ANTERIOR, POSTERIOR, CONTRALATERAL
+    present = np.asarray(present, bool)
+    anterior = np.zeros((6, 6))
+    for side in (np.flatnonzero(SIDE_SIGN < 0), np.flatnonzero(SIDE_SIGN > 0)):
+        kept = [int(i) for i in side[np.argsort(SEGMENT_INDEX[side])] if present[i]]  # front to back
+        for front, behind in zip(kept, kept[1:]):
+            anterior[behind, front] = 1.0
+    return anterior, anterior.T.copy(), CONTRALATERAL * np.outer(present, present)
+
+
 def cruse_rates(psi: np.ndarray, duty: np.ndarray, period_s: float,
-                params: CoordinationParams) -> tuple[np.ndarray, np.ndarray]:
+                params: CoordinationParams, present: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Cruse's rules on the phase for one tick: the rate of each leg's late stance (6,) and which legs
     may not lift off now (6,) bool.
 
@@ -213,27 +242,30 @@ def cruse_rates(psi: np.ndarray, duty: np.ndarray, period_s: float,
     the last 40 % of stance of the leg in front (``rule3_weight``, rising linearly to lift-off) or of the
     partner (``rule3_contra``) excites it. The half-cycle target (``antiphase_weight``): the partner in the
     last ``antiphase_window`` cycle before half a cycle past its lift-off excites it. The excitation speeds up
-    stance from ``excite_from`` of it on: ``rate = 1 + cruse_gain x excitation``.
+    stance from ``excite_from`` of it on: ``rate = 1 + cruse_gain x excitation``. ``present`` (6,) bool:
+    the legs the rules see (:func:`neighbour_matrices`; None: all).
     """
+    anterior, posterior, contralateral = neighbour_matrices(present)
     stance_share = psi / duty
     swing = psi >= duty
     opens = params.rule2_delay_s / (duty * period_s)  # share of stance
     early = (~swing & (stance_share >= opens) & (stance_share < opens + 0.3)).astype(float)
     late = np.where(~swing, np.clip((stance_share - 0.6) / 0.4, 0.0, 1.0), 0.0)
-    excitation = (params.rule2_weight * (early @ POSTERIOR.T) + params.rule2_contra * (early @ CONTRALATERAL.T)
-                  + params.rule3_weight * (late @ ANTERIOR.T) + params.rule3_contra * (late @ CONTRALATERAL.T))
+    excitation = (params.rule2_weight * (early @ posterior.T) + params.rule2_contra * (early @ contralateral.T)
+                  + params.rule3_weight * (late @ anterior.T) + params.rule3_contra * (late @ contralateral.T))
     if params.antiphase_weight:  # off by default: the other cells' rates stay bit for bit as they were
         since_lift = np.mod(psi - duty, 1.0)
         near_half = ((since_lift >= 0.5 - params.antiphase_window) & (since_lift < 0.5)).astype(float)
-        excitation = excitation + params.antiphase_weight * (near_half @ CONTRALATERAL.T)
+        excitation = excitation + params.antiphase_weight * (near_half @ contralateral.T)
     rate = np.where(~swing & (stance_share >= params.excite_from), 1.0 + params.cruse_gain * excitation, 1.0)
-    blockers = POSTERIOR + (CONTRALATERAL if params.rule1_contralateral else 0.0)
+    blockers = posterior + (contralateral if params.rule1_contralateral else 0.0)
     blocked = (swing.astype(float) @ blockers.T) > 0
     return rate, blocked
 
 
 def coordinated(psi_prev: np.ndarray, psi_new: np.ndarray, duty: np.ndarray, load: np.ndarray, load_lp: np.ndarray,
-                armed: np.ndarray, held_s: np.ndarray, period_s: float, dt_s: float, params: CoordinationParams):
+                armed: np.ndarray, held_s: np.ndarray, period_s: float, dt_s: float, params: CoordinationParams,
+                unloaded_s: np.ndarray | None = None):
     """One tick of the phase mechanism for every leg (of one robot, shape (6,), or of many, (..., 6)).
 
     Parameters
@@ -244,6 +276,9 @@ def coordinated(psi_prev: np.ndarray, psi_new: np.ndarray, duty: np.ndarray, loa
         Stance shares; normalised loads.
     load_lp, armed, held_s : array, shape (6,)
         The reset's low-passed load and whether it is armed; how long rule 1 has held each leg, s.
+    unloaded_s : array, shape (6,), optional
+        How long each leg has carried no load, s (``cruse``: a lost leg is skipped); None: no leg is
+        ever lost (the reduced model of :mod:`medaextra.analysis.phase_model`), and None is returned.
 
     Returns
     -------
@@ -251,15 +286,20 @@ def coordinated(psi_prev: np.ndarray, psi_new: np.ndarray, duty: np.ndarray, loa
         The phases after the mechanism, cycles in [0, 1).
     changed : array, shape (6,), bool
         Legs whose phase the mechanism moved (their CPG state is to be put on the orbit at ``psi``).
-    load_lp, armed, held_s : array, shape (6,)
+    load_lp, armed, held_s, unloaded_s : array, shape (6,)
     """
     step = np.mod(psi_new - psi_prev + 0.5, 1.0) - 0.5
     rate, shift = np.ones(psi_prev.shape), np.zeros(psi_prev.shape)
     if "tegotae" in params.rule:
         shift = tegotae_shift(psi_prev, duty, load, period_s, dt_s, params)
     hold = np.zeros(psi_prev.shape, bool)
+    present = None
+    if unloaded_s is not None:
+        unloaded_s = np.where(load > params.absent_load, 0.0, unloaded_s + dt_s)
+        if params.absent_after_cycles:
+            present = unloaded_s < params.absent_after_cycles * period_s
     if "cruse" in params.rule:
-        rate, blocked = cruse_rates(psi_prev, duty, period_s, params)
+        rate, blocked = cruse_rates(psi_prev, duty, period_s, params, present)
         would_lift = (psi_prev < duty) & (psi_prev + rate * step + shift >= duty)
         hold = blocked & would_lift & (held_s < params.hold_timeout_s)
         rate = np.where(hold, 0.0, rate)
@@ -276,4 +316,4 @@ def coordinated(psi_prev: np.ndarray, psi_new: np.ndarray, duty: np.ndarray, loa
         changed = changed | fire
     if not changed.any():
         psi = psi_new
-    return psi, changed, load_lp, armed, held_s
+    return psi, changed, load_lp, armed, held_s, unloaded_s

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from medaextra.analysis.gait import CLASS_DISTANCE_MAX, mirror_phases
+from medaextra.analysis.stats import shares_separated
 from medaextra.control.coordination import CoordinationParams
 from medaextra.control.feedback import FeedbackParams
 from medaextra.experiments.coordination import mechanism_cell, model_misses
@@ -101,11 +102,21 @@ def sweep_glue(sweep: dict, numbers: dict, same_controller: bool) -> dict:
             "duty_slow": (duty[0], ".2f"), "duty_fast": (duty[-1], ".2f")}
 
 
-def table_glue(table, mis) -> dict:
+def cruse_apart(table, n_seeds: int) -> bool:
+    """Whether in the mechanism ``table`` Cruse's rules put more of the ``n_seeds`` seeds in one class than
+    additive Tegotae (chapter 10's rule) at MI 0.1, by more than chance (:func:`~medaextra.analysis.stats.shares_separated`)."""
+    add, win = table.loc[("additive Tegotae", CRUSE[1]), "in class"], table.loc[CRUSE, "in class"]
+    return shares_separated(add, n_seeds, win, n_seeds)
+
+
+def table_glue(table, mis, apart: bool | None = None, n_seeds: int | None = None) -> dict:
     """The mechanism table's numbers chapter 12's text names: Cruse's rules' and additive Tegotae's at MI 0.1
-    (locked share, class share and name, convergence) and the uncoupled control's largest class share over ``mis``."""
+    (locked share, class share and name, convergence) and the uncoupled control's largest class share over ``mis``;
+    with ``apart`` (:func:`cruse_apart` over ``n_seeds``) also ``cruse_verdict``, the sentence saying it."""
     win, add = table.loc[CRUSE], table.loc[("additive Tegotae", CRUSE[1])]
-    return {"cruse_locked": (win["locked"], ".2f"), "cruse_class": (win["in class"], ".2f"), "add_locked": (add["locked"], ".2f"),
+    verdict = {} if apart is None else {"cruse_verdict": (
+        f"Over {n_seeds} seeds the two class shares are {'' if apart else 'not '}apart by more than chance.", None)}
+    return {**verdict, "cruse_locked": (win["locked"], ".2f"), "cruse_class": (win["in class"], ".2f"), "add_locked": (add["locked"], ".2f"),
             "cruse_class_name": (win["class"], None), "cruse_conv": (win["convergence [cycles]"], ".1f"),
             "control_class": (max(table.loc[("uncoupled control", mi), "in class"] for mi in mis), ".2f")}
 
@@ -148,9 +159,53 @@ def second_basin(numbers: dict, legs=("RF", "LF")) -> bool:
     return numbers["locked"] >= 0.5 and numbers["keeps"] <= 0.25 and set(numbers["furthest"]) == set(legs)
 
 
-def targets_glue(goals, ground: dict) -> dict:
-    """The target table's counts (``met``, ``n_goals``) and :func:`ground_numbers` as the prose names them
-    (``fr_locked``, ``fr_keeps``, ``fr_far``: "RF 0.30 and LF 0.14")."""
+TROT: np.ndarray = np.array([0.0, np.nan, 0.5, 0.5, np.nan, 0.0])
+"""The four-leg trot relative to LH (LEGS order, the middle legs left out): each fore leg steps with the
+hind leg of the other side."""
+
+
+def lost_leg_numbers(perturbed: dict, names=("middle legs off", "middle legs off, not skipped", "one leg off"),
+                     tolerance: float = 0.1) -> dict:
+    """Per lost-leg cell of ``perturbed`` (name -> result): ``relocked``, the share of seeds whose measured
+    footfalls relock after the loss; ``cycles``, the median cycles that took (None if none did); ``trot``,
+    the share of seeds whose last window's pattern (the legs left) lies within ``tolerance`` cycles of
+    :data:`TROT` (mirror image allowed; only the middle legs' cells are read for it)."""
+    out = {}
+    for name in names:
+        recs = [s.measured.recovery or {} for s in perturbed[name].seeds]
+        cycles = [r["relocked_cycles"] for r in recs if r.get("relocked_cycles") is not None]
+        trot = [leg_offsets(_filled(r.get("final_phases")), np.nan_to_num(TROT)) for r in recs]
+        out[name] = {"relocked": len(cycles) / len(recs), "cycles": float(np.median(cycles)) if cycles else None,
+                     "trot": float(np.mean([t is not None and max(t[k] for k in ("RF", "RH", "LF")) <= tolerance
+                                            for t in trot]))}
+    return out
+
+
+def _filled(phases):
+    """A recovery's phase vector with None (a leg left out) as 0, or None if a kept leg has none."""
+    if phases is None or any(phases[LEGS.index(k)] is None for k in ("RF", "RH", "LF", "LH")):
+        return None
+    return np.array([0.0 if x is None else float(x) for x in phases])
+
+
+def trot_after_middle_loss(numbers: dict, relocked: float = 0.25, cycles: float = 5.0, trot: float = 0.8) -> bool:
+    """Whether :func:`lost_leg_numbers` show the lost middle legs skipped to good effect: at least ``relocked``
+    of the seeds relock within a median ``cycles`` cycles, at least ``trot`` end in the trot, and with the
+    rules still seeing the lost legs fewer than half as many do."""
+    skip, seen = numbers["middle legs off"], numbers["middle legs off, not skipped"]
+    return (skip["relocked"] >= relocked and skip["cycles"] is not None and skip["cycles"] <= cycles
+            and skip["trot"] >= trot and seen["trot"] < 0.5 * skip["trot"])
+
+
+def targets_glue(goals, ground: dict, lost: dict) -> dict:
+    """The target table's counts (``met``, ``n_goals``), :func:`ground_numbers` (``fr_locked``, ``fr_keeps``,
+    ``fr_far``: "RF 0.30 and LF 0.14") and :func:`lost_leg_numbers` (``ml_*``: middle legs off; ``ms_*``: not
+    skipped; ``ol_*``: one leg off) as the prose names them."""
     far = " and ".join(f"{leg} {ground['offsets'][leg]:.2f}" for leg in ground["furthest"]) or "none"
-    return {"met": (int(goals["met"].sum()), "d"), "n_goals": (len(goals), "d"),
-            "fr_locked": (ground["locked"], ".2f"), "fr_keeps": (ground["keeps"], ".2f"), "fr_far": (far, None)}
+    out = {"met": (int(goals["met"].sum()), "d"), "n_goals": (len(goals), "d"),
+           "fr_locked": (ground["locked"], ".2f"), "fr_keeps": (ground["keeps"], ".2f"), "fr_far": (far, None)}
+    for key, name in (("ml", "middle legs off"), ("ms", "middle legs off, not skipped"), ("ol", "one leg off")):
+        n = lost[name]
+        out.update({f"{key}_relocked": (n["relocked"], ".2f"), f"{key}_trot": (n["trot"], ".2f"),
+                    f"{key}_cycles": ("-" if n["cycles"] is None else f"{n['cycles']:.1f}", None)})
+    return out

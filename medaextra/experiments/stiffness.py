@@ -60,12 +60,18 @@ def scheduled_control(mi: float, seconds: float, schedule: tuple[tuple[float, fl
                 sim_overrides=(("actuation.spring_nm_per_rad", scheduled_spring(mi, schedule)),))
 
 
+NOT_SKIPPED: str = "middle legs off, not skipped"
+"""The key of :func:`robust_cells`' control for a lost leg: both middle legs off, the rules still seeing them."""
+
+
 def robust_cells(mi: float, seconds: float) -> dict[str, Cell]:
     """The preset ``scheduled`` perturbed at MI ``mi`` on walks of ``seconds`` (the cells of
-    :func:`~medaextra.experiments.coordination.winner_cells`, perturbed halfway), and its
-    ``"uncoupled control"`` (:func:`scheduled_control`)."""
+    :func:`~medaextra.experiments.coordination.winner_cells`, perturbed halfway); :data:`NOT_SKIPPED`, its
+    middle legs off with Cruse's rules never skipping a lost leg
+    (``CoordinationParams.absent_after_cycles = 0``); and its ``"uncoupled control"`` (:func:`scheduled_control`)."""
     cells = {k: replace(c, mi=mi, seconds=seconds) for k, c in winner_cells(seconds / 2, preset="scheduled").items()}
-    return {**cells, "uncoupled control": scheduled_control(mi, seconds)}
+    seen = replace(cells["middle legs off"], overrides=(("coordination.absent_after_cycles", 0.0),))
+    return {**cells, NOT_SKIPPED: seen, "uncoupled control": scheduled_control(mi, seconds)}
 
 
 def cot_ratio(result, mi: float, seconds: float) -> float | None:
