@@ -83,36 +83,52 @@ def test_leg_offsets_are_circular_per_leg_and_take_the_nearer_mirror_image():
     assert off["RF"] == pytest.approx(0.3) and off["LF"] == pytest.approx(0.14) and off["RM"] == pytest.approx(0.0, abs=1e-12)
     assert tripod[3] == 0.0  # LF steps with LH: 0.04 early is 0.96, across the wrap
     assert R.leg_offsets(np.mod(tripod - np.array([0, 0, 0, 0.04, 0, 0]), 1.0), tripod)["LF"] == pytest.approx(0.04)
+    tetra = np.array(TEMPLATES["tetrapod"])  # not its own mirror image
+    shifted = np.mod(tetra + np.array([0.03, 0.0, -0.02, 0.0, 0.01, 0.0]), 1.0)
+    near = R.leg_offsets(mirror_phases(shifted), tetra)  # matched as the mirror: the shift read back
+    assert max(near.values()) == pytest.approx(0.03) and near["RF"] == pytest.approx(0.03) and near["RH"] == pytest.approx(0.02)
+    no_mirror = np.abs(np.mod(mirror_phases(shifted) - tetra + 0.5, 1.0) - 0.5)
+    assert no_mirror.max() > 0.3  # without the mirror the same vector lies a third of a cycle off
     mirrored = R.leg_offsets(mirror_phases(moved), tripod)  # the mirror image, matched as the mirror: sides swapped
     assert mirrored["LF"] == pytest.approx(0.3) and mirrored["RF"] == pytest.approx(0.14) and max(mirrored.values()) == pytest.approx(0.3)
     assert R.leg_offsets(None, tripod) is None and R.leg_offsets(tripod, None) is None
 
 
-def _friction_cells(cells, level_pattern, friction_pattern, locked):
+def _friction_cells(cells, level_pattern, patterns, locked=None):
+    """The level floor (every seed on ``level_pattern``) and a friction cell whose seeds walk ``patterns``
+    (the first ``locked`` of them locked; default all)."""
     level = SelforgResult(cells[E.HALF], [_seed(s, level_pattern, level_pattern) for s in range(1, 5)])
-    seeds = [_seed(s, friction_pattern, friction_pattern, locked=s <= locked) for s in range(1, 5)]
+    locked = len(patterns) if locked is None else locked
+    seeds = [_seed(k + 1, p, p, locked=k < locked) for k, p in enumerate(patterns)]
     return level, {"friction 1.0": SelforgResult(cells[E.HALF], seeds)}
 
 
-def test_ground_numbers_read_the_second_pattern_and_the_legs_furthest_off(cells):
+def test_ground_numbers_read_each_locked_seed_s_legs_off_the_level_floor_s_places(cells):
+    from medaextra.analysis.gait import mirror_phases
+
     tripod = np.array(TEMPLATES["tripod"])
-    second = np.mod(tripod + np.array([0.3, 0.01, 0.0, -0.14, 0.02, 0.0]), 1.0)
-    level, perturbed = _friction_cells(cells, tripod, second, locked=3)
-    n = R.ground_numbers(level, perturbed)
-    assert n["locked"] == 0.75 and n["keeps"] == 0.0 and n["furthest"] == ["RF", "LF"]
-    assert n["offsets"]["RF"] == pytest.approx(0.3) and R.second_basin(n)
-    lost = {name: {"relocked": 0.5, "cycles": None if name == "one leg off" else 3.0, "trot": 0.25}
-            for name in ("middle legs off", "middle legs off, not skipped", "one leg off")}
-    g = R.targets_glue(pd.DataFrame({"met": [True, False, True]}), n, lost)
-    assert g["met"] == (2, "d") and g["n_goals"] == (3, "d") and g["fr_far"] == ("RF 0.30 and LF 0.14", None)
-    assert g["fr_locked"] == (0.75, ".2f") and g["fr_keeps"] == (0.0, ".2f")
-    assert g["ml_cycles"] == ("3.0", None) and g["ol_cycles"] == ("-", None) and g["ms_trot"] == (0.25, ".2f")
-    # the same pattern kept is no second basin; nor a pattern that moves other legs, nor too few locked
-    assert not R.second_basin(R.ground_numbers(*_friction_cells(cells, tripod, tripod, locked=4)))
+    one = np.mod(tripod + np.array([0.0, 0.01, 0.0, 0.4, 0.02, 0.0]), 1.0)  # LF 0.4 off
+    both = np.mod(tripod + np.array([0.4, 0.0, 0.0, 0.4, 0.0, 0.0]), 1.0)  # both fore legs
     hind = np.mod(tripod + np.array([0.0, 0.0, 0.3, 0.0, 0.0, 0.0]), 1.0)
-    assert R.ground_numbers(*_friction_cells(cells, tripod, hind, locked=4))["furthest"][0] == "RH"
-    assert not R.second_basin(R.ground_numbers(*_friction_cells(cells, tripod, hind, locked=4)))
-    assert not R.second_basin(R.ground_numbers(*_friction_cells(cells, tripod, second, locked=1)))
+    # a seed on the mirror image of ``one`` counts as ``one`` (its cluster mean with ``one`` would not)
+    n = R.ground_numbers(*_friction_cells(cells, tripod, [one, mirror_phases(one), both, hind, one], locked=4))
+    assert n["locked"] == 0.8 and n["keeps"] == 0.0
+    assert n["fore_only"] == 0.75 and n["both_fore"] == 0.25 and n["fore_off"] == pytest.approx(0.4)
+    assert not R.second_basin(n)  # a hind leg off in one of four locked seeds
+    n = R.ground_numbers(*_friction_cells(cells, tripod, [one, mirror_phases(one), both, one], locked=4))
+    assert n["fore_only"] == 1.0 and R.second_basin(n)
+    g = R.targets_glue(pd.DataFrame({"met": [True, False, True]}), n, {
+        name: {"relocked": 0.5, "cycles": None if name == "one leg off" else 3.0, "trot": 0.25}
+        for name in ("middle legs off", "middle legs off, not skipped", "one leg off")})
+    assert g["met"] == (2, "d") and g["n_goals"] == (3, "d") and g["fr_off"] == ("0.40", None)
+    assert g["fr_locked"] == (1.0, ".2f") and g["fr_keeps"] == (0.0, ".2f") and g["fr_both"] == (0.25, ".2f")
+    assert g["ml_cycles"] == ("3.0", None) and g["ol_cycles"] == ("-", None) and g["ms_trot"] == (0.25, ".2f")
+    kept = R.ground_numbers(*_friction_cells(cells, tripod, [tripod] * 4))
+    assert kept["keeps"] == 1.0 and kept["fore_only"] == 0.0 and not R.second_basin(kept)  # the same pattern kept
+    few = R.ground_numbers(*_friction_cells(cells, tripod, [one] * 4, locked=1))
+    assert few["locked"] == 0.25 and not R.second_basin(few)
+    none = R.ground_numbers(*_friction_cells(cells, tripod, [one] * 2, locked=0))
+    assert none["fore_off"] is None and none["fore_only"] == 0.0
 
 
 def _lost_cell(cells, finals, relocked):
@@ -141,7 +157,7 @@ def test_the_lost_leg_numbers_count_relocks_and_trots_over_every_seed(cells):
     other_end = R.lost_leg_numbers({**perturbed, "middle legs off": _lost_cell(cells, [trot, other, other, other], [3] * 4)})
     assert other_end["middle legs off"]["trot"] == 0.25  # a relock on another pattern is no trot
     assert n["middle legs off, not skipped"] == {"relocked": 0.0, "cycles": None, "trot": 0.25}
-    assert n["one leg off"]["relocked"] == 0.0 and n["one leg off"]["trot"] == 0.0  # RF lost: no trot to read
+    assert n["one leg off"]["relocked"] == 0.0 and n["one leg off"]["trot"] == 0.0  # RF without footfalls: no trot
     assert R.trot_after_middle_loss(n)
     assert not R.trot_after_middle_loss({**n, "middle legs off, not skipped": {**n["middle legs off"]}})
     assert not R.trot_after_middle_loss({**n, "middle legs off": {**n["middle legs off"], "cycles": 6.0}})

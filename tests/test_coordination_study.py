@@ -122,6 +122,28 @@ def test_tables_and_targets_from_results():
     assert pd.isna(goals.loc["adaptive gain: worst share in class over MI (not built)", "measured"])
 
 
+def test_the_median_seed_s_cycles_count_a_seed_that_never_recovers_as_never():
+    from dataclasses import replace
+
+    cell = Cell(preset="coordinated", seconds=20.0)
+
+    def cell_of(cycles):
+        seeds = [_seed(k + 1, True, "tripod", TRIPOD) for k in range(len(cycles))]
+        seeds = [replace(s, measured=replace(s.measured, recovery={"relocked_cycles": c, "returned_cycles": c}))
+                 for s, c in zip(seeds, cycles)]
+        return SelforgResult(cell, seeds)
+
+    assert T.median_cycles(cell_of([3, 2, None, 4]), "relocked_cycles") == 3.5  # the never is the largest
+    assert T.median_cycles(cell_of([3, None, None, 4]), "relocked_cycles") is None  # the median seed never does
+    assert T.median_cycles(cell_of([1, 1, 2]), "returned_cycles") == 1.0
+    perturbed = {"knock": cell_of([1, 1, 2]), "middle legs off": cell_of([3, 3, None, None]),
+                 "one leg off": cell_of([None] * 3), **{k: cell_of([1]) for k in T.GROUNDS}}
+    goals = T.target_rows({0.1: cell_of([1, 1])}, cell_of([1]), perturbed, 1.0, 0.05)
+    assert goals.loc["knock (half a cycle): median seed's cycles to return", "measured"] == 1.0
+    assert not goals.loc["both middle legs off: median seed's cycles to relock", "met"]  # 2 of 4 never relock
+    assert pd.isna(goals.loc["both middle legs off: median seed's cycles to relock", "measured"])
+
+
 def test_band_target_measures_the_distance_outside_the_band():
     assert T.band_target("x", 0.55, 0.5, 0.6)["distance"] == 0.0
     assert T.band_target("x", 0.65, 0.5, 0.6)["distance"] == pytest.approx(0.05)

@@ -141,22 +141,29 @@ def leg_offsets(pattern, reference) -> dict[str, float] | None:
     return dict(zip(LEGS, (float(x) for x in best)))
 
 
-def ground_numbers(reference, perturbed: dict, cell: str = "friction 1.0", n_far: int = 2) -> dict:
+def ground_numbers(reference, perturbed: dict, cell: str = "friction 1.0", far: float = CLASS_DISTANCE_MAX) -> dict:
     """The perturbed ``cell`` (of :func:`~medaextra.experiments.coordination.winner_cells`, run) beside the
-    level floor's ``reference`` result: ``locked``, its share of seeds locked (measured footfalls); ``keeps``,
-    the share on the reference's shared pattern; ``offsets``, :func:`leg_offsets` of its shared pattern from
-    the reference's; ``furthest``, the ``n_far`` legs furthest from their places (empty without a pattern)."""
-    r = perturbed[cell]
-    offsets = leg_offsets(r.cluster_mean("measured"), reference.cluster_mean("measured"))
-    far = sorted(offsets, key=offsets.get, reverse=True)[:n_far] if offsets else []
-    return {"cell": cell, "locked": r.agreement("measured").fraction_locked,
-            "keeps": keeps_pattern(r, reference.cluster_mean("measured")), "offsets": offsets, "furthest": far}
+    level floor's ``reference`` result, seed by seed on measured footfalls: ``locked``, the share of seeds
+    locked; ``keeps``, the share on the reference's shared pattern; and over the locked seeds, each pattern
+    against the reference's (:func:`leg_offsets`, its mirror image taken when nearer), the legs more than
+    ``far`` cycles from their places: ``fore_only``, the share of locked seeds whose legs that far off are
+    fore legs only (at least one); ``both_fore``, the share with both fore legs that far off; ``fore_off``, the
+    median over the locked seeds of the largest fore-leg offset (None without a locked seed)."""
+    r, ref = perturbed[cell], reference.cluster_mean("measured")
+    offsets = [leg_offsets(s.measured.pattern, ref) for s in r.seeds if s.measured.locked and s.measured.pattern is not None]
+    offsets = [o for o in offsets if o is not None]
+    off_legs = [{leg for leg, d in o.items() if d > far} for o in offsets]
+    share = (lambda hits: float(np.mean(hits)) if hits else 0.0)
+    return {"cell": cell, "locked": r.agreement("measured").fraction_locked, "keeps": keeps_pattern(r, ref),
+            "fore_only": share([bool(legs) and legs <= {"RF", "LF"} for legs in off_legs]),
+            "both_fore": share([{"RF", "LF"} <= legs for legs in off_legs]),
+            "fore_off": float(np.median([max(o["RF"], o["LF"]) for o in offsets])) if offsets else None}
 
 
-def second_basin(numbers: dict, legs=("RF", "LF")) -> bool:
-    """Whether :func:`ground_numbers` show a second pattern: at least half the seeds locked, at most a quarter
-    on the level floor's pattern, and ``legs`` (the fore legs) the furthest from their places."""
-    return numbers["locked"] >= 0.5 and numbers["keeps"] <= 0.25 and set(numbers["furthest"]) == set(legs)
+def second_basin(numbers: dict, fore_only: float = 0.8) -> bool:
+    """Whether :func:`ground_numbers` show a second basin: at least half the seeds locked, at most a quarter
+    on the level floor's pattern, and in at least ``fore_only`` of the locked seeds only fore legs off."""
+    return numbers["locked"] >= 0.5 and numbers["keeps"] <= 0.25 and numbers["fore_only"] >= fore_only
 
 
 TROT: np.ndarray = np.array([0.0, np.nan, 0.5, 0.5, np.nan, 0.0])
@@ -167,30 +174,32 @@ hind leg of the other side."""
 def lost_leg_numbers(perturbed: dict, names=("middle legs off", "middle legs off, not skipped", "one leg off"),
                      tolerance: float = 0.1) -> dict:
     """Per lost-leg cell of ``perturbed`` (name -> result): ``relocked``, the share of seeds whose measured
-    footfalls relock after the loss; ``cycles``, the median cycles that took (None if none did); ``trot``,
-    the share of seeds whose last window's pattern (the legs left) lies within ``tolerance`` cycles of
-    :data:`TROT` (mirror image allowed; only the middle legs' cells are read for it)."""
+    footfalls relock after the loss (their last cycles pass the lock test); ``cycles``, the median cycles that
+    took over those seeds (None if none did); ``trot``, the share of all seeds whose mean lift-off phases over
+    their last window lie within ``tolerance`` cycles of :data:`TROT` on RF, RH and LF (locked or not; for
+    a cell that loses a leg of those, read only where it still has footfalls)."""
     out = {}
     for name in names:
         recs = [s.measured.recovery or {} for s in perturbed[name].seeds]
         cycles = [r["relocked_cycles"] for r in recs if r.get("relocked_cycles") is not None]
-        trot = [leg_offsets(_filled(r.get("final_phases")), np.nan_to_num(TROT)) for r in recs]
         out[name] = {"relocked": len(cycles) / len(recs), "cycles": float(np.median(cycles)) if cycles else None,
-                     "trot": float(np.mean([t is not None and max(t[k] for k in ("RF", "RH", "LF")) <= tolerance
-                                            for t in trot]))}
+                     "trot": float(np.mean([_near_trot(r.get("final_phases"), tolerance) for r in recs]))}
     return out
 
 
-def _filled(phases):
-    """A recovery's phase vector with None (a leg left out) as 0, or None if a kept leg has none."""
-    if phases is None or any(phases[LEGS.index(k)] is None for k in ("RF", "RH", "LF", "LH")):
-        return None
-    return np.array([0.0 if x is None else float(x) for x in phases])
+def _near_trot(phases, tolerance: float) -> bool:
+    """Whether a recovery's final phases (None for a leg without footfalls) lie within ``tolerance`` of
+    :data:`TROT` on RF, RH and LF (relative to LH)."""
+    legs = [LEGS.index(k) for k in ("RF", "RH", "LF")]
+    if phases is None or any(phases[i] is None for i in legs):
+        return False
+    d = np.mod(np.array([phases[i] for i in legs], float) - TROT[legs] + 0.5, 1.0) - 0.5
+    return bool(np.all(np.abs(d) <= tolerance))
 
 
 def trot_after_middle_loss(numbers: dict, relocked: float = 0.25, cycles: float = 5.0, trot: float = 0.8) -> bool:
     """Whether :func:`lost_leg_numbers` show the lost middle legs skipped to good effect: at least ``relocked``
-    of the seeds relock within a median ``cycles`` cycles, at least ``trot`` end in the trot, and with the
+    of the seeds relock within a median ``cycles`` cycles, at least ``trot`` end near the trot, and with the
     rules still seeing the lost legs fewer than half as many do."""
     skip, seen = numbers["middle legs off"], numbers["middle legs off, not skipped"]
     return (skip["relocked"] >= relocked and skip["cycles"] is not None and skip["cycles"] <= cycles
@@ -199,11 +208,12 @@ def trot_after_middle_loss(numbers: dict, relocked: float = 0.25, cycles: float 
 
 def targets_glue(goals, ground: dict, lost: dict) -> dict:
     """The target table's counts (``met``, ``n_goals``), :func:`ground_numbers` (``fr_locked``, ``fr_keeps``,
-    ``fr_far``: "RF 0.30 and LF 0.14") and :func:`lost_leg_numbers` (``ml_*``: middle legs off; ``ms_*``: not
+    ``fr_fore_only``, ``fr_both``, ``fr_off``) and :func:`lost_leg_numbers` (``ml_*``: middle legs off; ``ms_*``: not
     skipped; ``ol_*``: one leg off) as the prose names them."""
-    far = " and ".join(f"{leg} {ground['offsets'][leg]:.2f}" for leg in ground["furthest"]) or "none"
+    g = ground
     out = {"met": (int(goals["met"].sum()), "d"), "n_goals": (len(goals), "d"),
-           "fr_locked": (ground["locked"], ".2f"), "fr_keeps": (ground["keeps"], ".2f"), "fr_far": (far, None)}
+           "fr_locked": (g["locked"], ".2f"), "fr_keeps": (g["keeps"], ".2f"), "fr_fore_only": (g["fore_only"], ".2f"),
+           "fr_both": (g["both_fore"], ".2f"), "fr_off": ("-" if g["fore_off"] is None else f"{g['fore_off']:.2f}", None)}
     for key, name in (("ml", "middle legs off"), ("ms", "middle legs off, not skipped"), ("ol", "one leg off")):
         n = lost[name]
         out.update({f"{key}_relocked": (n["relocked"], ".2f"), f"{key}_trot": (n["trot"], ".2f"),

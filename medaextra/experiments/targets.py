@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from medaextra.analysis.gait import TEMPLATES, phase_distance
-from medaextra.experiments.emergence import keeps_pattern, median_recovery, target
+from medaextra.experiments.emergence import keeps_pattern, target
 from medaextra.experiments.results import SelforgResult
 from medaextra.legs import LEGS
 
@@ -83,6 +83,17 @@ def template_error(pattern, template: str = "tripod") -> float | None:
     return None if pattern is None else phase_distance(pattern, TEMPLATES[template])
 
 
+def median_cycles(result: SelforgResult, key: str) -> float | None:
+    """The median seed's cycles to return (``key = "returned_cycles"``) or relock (``"relocked_cycles"``) after
+    a perturbation, on measured footfalls, over every seed: one that never does counts as never, so the
+    result is None when the median seed never does (unlike
+    :func:`~medaextra.experiments.emergence.median_recovery`, which takes the seeds that did)."""
+    v = [np.inf if not s.measured.recovery or s.measured.recovery[key] is None else s.measured.recovery[key]
+         for s in result.seeds]
+    m = float(np.median(v)) if v else np.inf
+    return m if np.isfinite(m) else None
+
+
 def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio: float | None,
                 model_distance: float | None, operating_mi: float = 0.1, onset_s: float = 3.0) -> pd.DataFrame:
     """Every target of the study, measured: rows of :func:`medaextra.experiments.emergence.target`.
@@ -91,7 +102,8 @@ def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio:
     ----------
     sweep : MI -> the winner's result, in MI order (the slowest and fastest are the ends)
     control : the uncoupled control at ``operating_mi``
-    perturbed : the winner's cells of :func:`medaextra.experiments.coordination.winner_cells`, run
+    perturbed : the winner's cells of :func:`medaextra.experiments.coordination.winner_cells`, run (a knock's
+        or a lost leg's row: :func:`median_cycles`, the median seed's, a seed that never recovers counting as never)
     cot_ratio : cost of transport over the open-loop tripod's
     model_distance : the largest distance between the model's and the body's pattern over the mechanisms
     """
@@ -118,11 +130,11 @@ def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio:
         target("largest leg distance from the tripod template [cycles]", template_error(pattern),
                TEMPLATE_ERROR, larger_is_better=False),
         target("adaptive gain: worst share in class over MI (not built)", None, SPEED_CLASS_SHARE),
-        target("knock (half a cycle): median cycles to return", median_recovery(knock, "returned_cycles"),
+        target("knock (half a cycle): median seed's cycles to return", median_cycles(knock, "returned_cycles"),
                KNOCK_CYCLES, larger_is_better=False),
-        target("both middle legs off: median cycles to relock", median_recovery(middle, "relocked_cycles"),
+        target("both middle legs off: median seed's cycles to relock", median_cycles(middle, "relocked_cycles"),
                MIDDLE_LEGS_CYCLES, larger_is_better=False),
-        target("one leg off: median cycles to relock", median_recovery(one_leg, "relocked_cycles"), ONE_LEG_CYCLES,
+        target("one leg off: median seed's cycles to relock", median_cycles(one_leg, "relocked_cycles"), ONE_LEG_CYCLES,
                larger_is_better=False),
         target("other grounds: worst share keeping the pattern",
                min(keeps_pattern(r, pattern) for r in robust.values()) if robust else None, ROBUST_SHARE),
