@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from medaextra.analysis.gait import CLASS_DISTANCE_MAX, mirror_phases
+from medaextra.analysis.gait import CLASS_DISTANCE_MAX, mirror_phases, phase_distance
 from medaextra.analysis.stats import shares_separated
 from medaextra.control.coordination import CoordinationParams
 from medaextra.control.feedback import FeedbackParams
 from medaextra.experiments.coordination import mechanism_cell, model_misses
 from medaextra.experiments.emergence import keeps_pattern
 from medaextra.experiments.selforg import Cell
+from medaextra.experiments.stiffness import NOT_SKIPPED
 from medaextra.experiments.study import locked_share
 from medaextra.experiments.targets import majority_text, mean_duty, pattern_report, template_error
 from medaextra.legs import LEGS
@@ -171,7 +172,7 @@ TROT: np.ndarray = np.array([0.0, np.nan, 0.5, 0.5, np.nan, 0.0])
 hind leg of the other side."""
 
 
-def lost_leg_numbers(perturbed: dict, names=("middle legs off", "middle legs off, not skipped", "one leg off"),
+def lost_leg_numbers(perturbed: dict, names=("middle legs off", NOT_SKIPPED, "one leg off"),
                      tolerance: float = 0.1) -> dict:
     """Per lost-leg cell of ``perturbed`` (name -> result): ``relocked``, the share of seeds whose measured
     footfalls relock after the loss (their last cycles pass the lock test); ``cycles``, the median cycles that
@@ -193,15 +194,14 @@ def _near_trot(phases, tolerance: float) -> bool:
     legs = [LEGS.index(k) for k in ("RF", "RH", "LF")]
     if phases is None or any(phases[i] is None for i in legs):
         return False
-    d = np.mod(np.array([phases[i] for i in legs], float) - TROT[legs] + 0.5, 1.0) - 0.5
-    return bool(np.all(np.abs(d) <= tolerance))
+    return phase_distance([phases[i] for i in legs], TROT[legs]) <= tolerance
 
 
 def trot_after_middle_loss(numbers: dict, relocked: float = 0.25, cycles: float = 5.0, trot: float = 0.8) -> bool:
     """Whether :func:`lost_leg_numbers` show the lost middle legs skipped to good effect: at least ``relocked``
     of the seeds relock within a median ``cycles`` cycles, at least ``trot`` end near the trot, and with the
     rules still seeing the lost legs fewer than half as many do."""
-    skip, seen = numbers["middle legs off"], numbers["middle legs off, not skipped"]
+    skip, seen = numbers["middle legs off"], numbers[NOT_SKIPPED]
     return (skip["relocked"] >= relocked and skip["cycles"] is not None and skip["cycles"] <= cycles
             and skip["trot"] >= trot and seen["trot"] < 0.5 * skip["trot"])
 
@@ -214,7 +214,7 @@ def targets_glue(goals, ground: dict, lost: dict) -> dict:
     out = {"met": (int(goals["met"].sum()), "d"), "n_goals": (len(goals), "d"),
            "fr_locked": (g["locked"], ".2f"), "fr_keeps": (g["keeps"], ".2f"), "fr_fore_only": (g["fore_only"], ".2f"),
            "fr_both": (g["both_fore"], ".2f"), "fr_off": ("-" if g["fore_off"] is None else f"{g['fore_off']:.2f}", None)}
-    for key, name in (("ml", "middle legs off"), ("ms", "middle legs off, not skipped"), ("ol", "one leg off")):
+    for key, name in (("ml", "middle legs off"), ("ms", NOT_SKIPPED), ("ol", "one leg off")):
         n = lost[name]
         out.update({f"{key}_relocked": (n["relocked"], ".2f"), f"{key}_trot": (n["trot"], ".2f"),
                     f"{key}_cycles": ("-" if n["cycles"] is None else f"{n['cycles']:.1f}", None)})
