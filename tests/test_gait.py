@@ -91,13 +91,6 @@ def test_circular_std_values():
     assert G.circular_std(np.array([0.0, np.nan])) == np.inf
 
 
-def test_largest_cluster_counts_mirrors():
-    t = np.array(G.TEMPLATES["tetrapod"])
-    vs = [t, G.mirror_phases(t), t + 0.02, np.array([0.1, 0.3, 0.9, 0.55, 0.75, 0.0])]
-    assert sorted(G.largest_cluster(vs)) == [0, 1, 2]
-    assert len(G.largest_cluster(vs, mirror=False)) == 2
-
-
 def test_recovery_after_a_knock_and_with_a_leg_left_out():
     tripod = np.array(TRIPOD)
     knocked = tripod.copy()

@@ -225,7 +225,7 @@ class LockCriterion:
 
 PATTERN_TOLERANCE_CYCLES: float = 0.10  # chapter 9: two phase vectors within 0.1 cycle are one pattern
 """Largest phase difference (cycles, over the legs) at which two phase vectors count as the same pattern
-(:func:`largest_cluster`, :func:`recovery`)."""
+(:func:`~medaextra.analysis.clusters.largest_cluster`, :func:`recovery`)."""
 
 
 def lock_windows(phases: np.ndarray, periods: np.ndarray, lock: LockCriterion | None = None,
@@ -344,29 +344,6 @@ def recovery(analysis: GaitAnalysis, at_s: float, ignore: tuple[int, ...] = (), 
     dist_final = phase_distance(final[keep], pre[keep])
     out["final_distance"] = dist_final if np.isfinite(dist_final) else None
     return out
-
-
-def largest_cluster(vectors: list[np.ndarray], tolerance: float = PATTERN_TOLERANCE_CYCLES,
-                    mirror: bool = True) -> list[int]:
-    """Indices of the largest group of phase vectors within ``tolerance`` cycles (max over legs) of one
-    member, counting a vector's left-right mirror as the same pattern (chapter 9's "cluster")."""
-    vs = [np.asarray(v, float) for v in vectors]
-    best: list[int] = []
-    for centre in vs:
-        if not np.all(np.isfinite(centre)):
-            continue
-        group = []
-        for j, v in enumerate(vs):
-            if not np.all(np.isfinite(v)):
-                continue
-            d = phase_distance(v, centre)
-            if mirror:
-                d = min(d, phase_distance(mirror_phases(v), centre))
-            if d <= tolerance:
-                group.append(j)
-        if len(group) > len(best):
-            best = group
-    return best
 
 
 def phase_coherence(cpg: np.ndarray, t: np.ndarray, t0: float, t1: float,

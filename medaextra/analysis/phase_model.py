@@ -157,7 +157,7 @@ def predict(model: PhaseModel, n_starts: int = 1000, seconds: float = 30.0, seed
 def main_basin(patterns: np.ndarray, tolerance: float = PATTERN_TOLERANCE_CYCLES) -> tuple[int, np.ndarray | None]:
     """The largest group of phase vectors (K, 6) within ``tolerance`` cycles (max over legs) of one member,
     a vector's left-right mirror counting as the same pattern (as
-    :func:`medaextra.analysis.gait.largest_cluster`, vectorised for many starts): its size and its
+    :func:`medaextra.analysis.clusters.largest_cluster`, vectorised for many starts): its size and its
     members' circular mean, each member taken in the orientation nearer the centre (None if K = 0)."""
     p = np.asarray(patterns, float)
     p = p[np.all(np.isfinite(p), axis=1)]

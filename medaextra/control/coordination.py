@@ -277,8 +277,10 @@ def coordinated(psi_prev: np.ndarray, psi_new: np.ndarray, duty: np.ndarray, loa
     load_lp, armed, held_s : array, shape (6,)
         The reset's low-passed load and whether it is armed; how long rule 1 has held each leg, s.
     unloaded_s : array, shape (6,), optional
-        How long each leg has carried no load, s (``cruse``: a lost leg is skipped); None: no leg is
-        ever lost (the reduced model of :mod:`medaextra.analysis.phase_model`), and None is returned.
+        How long each leg has carried no load, s (``cruse``: a lost leg is skipped); one robot only (the
+        skip rewires the neighbour matrices of :func:`neighbour_matrices`, one set per call). None: no
+        leg is ever lost (the reduced model of :mod:`medaextra.analysis.phase_model`, batched over
+        starts, (..., 6)), and None is returned.
 
     Returns
     -------

@@ -14,7 +14,7 @@ from typing import ClassVar, Literal
 
 import numpy as np
 
-from medaextra.analysis.gait import circular_mean, largest_cluster
+from medaextra.analysis.clusters import cluster_pattern, largest_cluster
 from medaextra.cache import json_ready
 from medaextra.experiments.record_schema import check_record
 
@@ -289,11 +289,12 @@ class SelforgResult:
         return sum(s.view(events).locked for s in self.seeds if s.seed in members) / len(self.seeds)
 
     def cluster_mean(self, events: Events = "measured") -> np.ndarray | None:
-        """Circular mean of the cluster's phase vectors (6,), cycles relative to LH (None without a cluster)."""
-        members = set(self.agreement(events).cluster_seeds)
-        vectors = [s.view(events).pattern for s in self.seeds if s.seed in members]
-        vectors = [v for v in vectors if np.all(np.isfinite(v))]
-        return circular_mean(np.array(vectors), axis=0) if vectors else None
+        """Circular mean of the cluster's phase vectors (6,), cycles relative to LH, each seed's vector in
+        the orientation (its own or its left-right mirror image) nearer the cluster's centre
+        (:func:`~medaextra.analysis.clusters.cluster_pattern`); None without a cluster."""
+        if not self.agreement(events).cluster_seeds:
+            return None
+        return cluster_pattern([s.view(events).pattern for s in self.seeds])
 
     def median_class_distance(self, events: Events = "measured") -> float:
         d = [s.view(events).class_distance for s in self.seeds if s.view(events).class_distance is not None]
