@@ -178,3 +178,13 @@ def test_cruse_apart_compares_the_class_shares_of_cruse_and_additive_tegotae_at_
     assert g["cruse_verdict"] == ("Over 12 seeds the two class shares are apart by more than chance.", None)
     assert "not apart" in R.table_glue(table(0.4, 0.6), (0.1,), False, 12)["cruse_verdict"][0]
     assert "cruse_verdict" not in R.table_glue(table(0.4, 0.6), (0.1,))
+
+
+def test_the_neighbour_input_glue_and_the_fore_legs_check():
+    from medaextra.experiments.coordination import neighbour_input
+
+    inputs = neighbour_input(R.weightings())
+    assert R.input_glue(inputs) == {"fore_in": (pytest.approx(0.3), ".1f"), "middle_in": (pytest.approx(1.0), ".1f"),
+                                    "hind_in": (pytest.approx(0.9), ".1f")}
+    assert R.fore_input_low(inputs)
+    assert not R.fore_input_low(inputs.iloc[::-1])  # the normalised weighting first: every leg gets 1

@@ -119,7 +119,10 @@ def test_tables_and_targets_from_results():
     assert goals.loc["stance share at the slow end (tetrapod)", "distance"] == pytest.approx(0.07)
     assert goals.loc["stance share falls with MI (1 = yes)", "met"]  # 0.77 at MI 0.05, 0.55 at 0.1
     assert goals.loc["cost of transport / open-loop tripod", "met"] and T.ratio(1.0, None) is None
-    assert pd.isna(goals.loc["adaptive gain: worst share in class over MI (not built)", "measured"])
+    assert pd.isna(goals.loc["adaptive springs: worst share in one class over MI (not built)", "measured"])
+    adapted = T.target_rows({0.05: slow, 0.1: good}, bad, perturbed, 1.1, 0.05, adapted={0.05: slow, 0.1: bad})
+    assert adapted.loc["adaptive springs: worst share in one class over MI", "measured"] == 0.0  # bad: none in a class
+    assert not adapted.loc["adaptive springs: worst share in one class over MI", "met"] and len(adapted) == 21
 
 
 def test_the_median_seed_s_cycles_count_a_seed_that_never_recovers_as_never():

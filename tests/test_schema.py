@@ -50,3 +50,13 @@ def test_selforg_json_keys_follow_the_schema(capsys):
     for got, table in ((res, schema.SELFORG_JSON_SCHEMA), (res["seeds"][0], schema.SELFORG_SEED_SCHEMA)):
         assert set(schema.schema_keys(table, optional=False)) <= set(got) <= set(schema.schema_keys(table)), \
             set(got) ^ set(schema.schema_keys(table))
+
+
+def test_a_walk_that_learns_its_springs_writes_their_stiffness(tmp_path, capsys):
+    out = tmp_path / "adapted.csv"
+    assert cli.main(["walk", "--preset", "adapted", "--seconds", "3.5", "--csv", str(out), "--json", "--quiet"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    frame = pd.read_csv(out)
+    assert list(frame.columns) == schema.schema_columns(optional=True)  # the optional column in its place
+    assert res["stiffness_final"] == pytest.approx(frame["stiffness"].iloc[-1], rel=1e-12)
+    assert frame["stiffness"].iloc[0] == 145.0 and frame["stiffness"].iloc[-1] != 145.0  # learnt after 3 s

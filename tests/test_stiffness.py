@@ -4,9 +4,11 @@ its cells, and the numbers chapter 12 reads from a sweep, on synthetic seeds wit
 from dataclasses import replace
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from medaextra.analysis.gait import TEMPLATES
+from medaextra.control.impedance import ImpedanceParams
 from medaextra.experiments import slow_end as E
 from medaextra.experiments import stiffness as K
 from medaextra.experiments.coordination import mechanism_cell
@@ -151,3 +153,33 @@ def test_the_cost_ratio_is_the_median_seed_s_over_the_open_loop_tripod_s_on_the_
     result = SelforgResult(K.scheduled_cell(0.1, 20.0), [_seed(s, TRIPOD, TRIPOD) for s in range(1, 4)])
     assert K.cot_ratio(result, 0.1, 20.0) == pytest.approx(1.5)  # every seed 3.0 (tests.test_slow_end._seed)
     assert seen == {"seconds": 20.0, "mi": 0.1, "body": "scheduled"}
+
+
+def test_the_adapted_numbers_read_the_learnt_springs_and_the_worst_class_share(sweep):
+    springs = {0.05: [80.0, 80.0, 80.0, 80.0], 0.1: [140.0, 150.0, 145.0, 160.0], 0.15: [200.0, 210.0, 220.0, 190.0]}
+    adapted = {mi: SelforgResult(r.params, [replace(s, stiffness_final=k) for s, k in zip(r.seeds, springs[mi])])
+               for mi, r in sweep.items()}
+    n = K.adapted_numbers(adapted)  # the cells' learner: Cell's default, impedance off, bounds 80-400
+    assert n["params"] == ImpedanceParams() and n["springs"] == [80.0, 147.5, 205.0] and n["slow"] == 0.75
+    assert K.adapted_claim(n)  # at the bound, 2.6 times as stiff at the fastest MI, under 0.8 x 320 there
+    assert not K.adapted_claim(n, rise_min=3.0) and not K.adapted_claim(n, short_of=0.6)
+    assert n["spread"][2] == pytest.approx(220.0 / 190.0) and n["spread"][0] == 1.0
+    assert n["classes"] == ["tetrapod", "tripod", "tripod"] and n["shares"] == [0.75, 1.0, 0.75]
+    assert n["worst"] == 0.75 and n["gap"] == pytest.approx(0.05)  # the target: 0.8 of the seeds
+    softer = {mi: SelforgResult(replace(r.params, overrides=(("impedance.low_nm_per_rad", 50.0),)), r.seeds)
+              for mi, r in adapted.items()}
+    assert not K.adapted_claim(K.adapted_numbers(softer))  # 80 is not within 5 % of a bound of 50
+    glue = K.adapted_glue(n, {"slow": 0.75}, 4)
+    assert glue["ad_slow"] == (0.75, ".2f") and glue["ad_slow_vs"] == ("as many as", None)
+    assert K.adapted_glue(n, {"slow": 1.0}, 4)["ad_slow_vs"][0] == "fewer than, though not by more than chance,"
+    assert K._versus(0.25, 1.0, 12) == "fewer than, by more than chance," and K._versus(0.9, 0.5, 12).startswith("more than")
+    assert glue["ad_springs"] == ("80, 148, 205", None) and glue["ad_worst_mi"] == (0.05, "g")
+    assert glue["ad_mis"] == ("0.05, 0.1, 0.15", None) and glue["ad_low"] == (80.0, "g") and glue["ad_u"] == (-0.01, "g")
+    assert glue["ad_classes"][0].startswith("the tetrapod in 0.75, the tripod in 1.00")
+    assert glue["ad_target"] == ("missed by 0.05", None)
+    table = K.adapted_table(adapted)
+    assert tuple(table.columns) == K.ADAPTED_SHOWN and list(table.index) == ["0.05", "0.1", "0.15"]
+    assert list(table["learnt spring [N m/rad]"]) == [80.0, 147.5, 205.0]
+    assert table.loc["0.1", "scheduled spring"] == K.scheduled_spring(0.1)
+    none = {0.1: SelforgResult(sweep[0.1].params, sweep[0.1].seeds)}  # no seed learnt a spring
+    assert pd.isna(K.adapted_table(none).loc["0.1", "learnt spring [N m/rad]"])

@@ -31,6 +31,21 @@ def test_a_closed_loop_walk_and_its_summary():
     assert s["alpha_final"] == [0.1] * 6 and len(s["touchdowns"]) == 6 and not s["fell"]
     np.testing.assert_array_equal(tr.targets[:99], np.broadcast_to(tr.targets[0], (99, 6, 3)))  # the start pose holds
     assert np.abs(np.diff(tr["cpg"][345:355, 3], axis=0)).max() > 5 * np.abs(np.diff(tr["cpg"][300:340, 3], axis=0)).max()
+    assert s["stiffness_final"] is None and "stiffness" not in tr.signals  # no stiffness learner
+
+
+def test_the_adapted_preset_learns_its_springs_from_the_feedback_onset_on():
+    from medaextra.control.presets import preset
+    from medaextra.experiments.walk import sim_for, summary, walk
+
+    p = preset("adapted")
+    tr = walk(p, seconds=6.0, seed=1, sim=sim_for("adapted", mi=p.mi))
+    k, imp, t = tr["stiffness"], p.impedance, tr.t
+    assert k.shape == (600,) and np.all(k[t <= p.learning_start_s + 1e-9] == imp.start_nm_per_rad)
+    assert np.all((k >= imp.low_nm_per_rad) & (k <= imp.high_nm_per_rad)) and np.ptp(k[t > 4.0]) > 1.0
+    step = np.abs(np.diff(np.log(k)))  # at most rate x dt x (1 + |target|) per tick
+    assert step.max() <= imp.rate_per_s * 0.01 * (1 + abs(imp.target)) + 1e-12
+    assert summary(tr)["stiffness_final"] == k[-1]
 
 
 def test_a_varied_robot_really_walks_varied():

@@ -211,3 +211,32 @@ def test_engine_time_is_part_of_the_step_time():
         before = sim.engine_s
         sim.step_bare(10)
         assert sim.engine_s > before and sim.tick == 30
+
+
+def test_the_springs_stiffness_can_change_between_ticks():
+    """A softer body sags further under its own weight; the stiffness is given on the 18-kg scene."""
+    from medaextra.sim.physics import Actuation
+
+    heights = {}
+    for k in (60.0, 300.0):
+        with Simulator(SimParams(mode="free", actuation=Actuation(mode="spring"))) as sim:
+            obs = sim.step(stiffness=k)
+            assert sim.spring_nm_per_rad == pytest.approx(k)
+            for _ in range(150):
+                obs = sim.step()
+            heights[k] = obs.base_pos[2]
+            assert sim.spring_nm_per_rad == pytest.approx(k)  # kept while no new one comes
+    assert heights[60.0] < heights[300.0] - 0.001
+    with Simulator(SimParams(mode="free", actuation=Actuation(mode="spring", spring_nm_per_rad=60.0))) as sim:
+        for _ in range(151):
+            obs = sim.step()
+        assert obs.base_pos[2] == heights[60.0]  # the same bits as a body built with that spring
+        sim.step(stiffness=300.0)
+        sim.reset()
+        assert sim.spring_nm_per_rad == pytest.approx(60.0)  # a reset forgets the stiffness sent
+    with Simulator(SimParams(mode="free", actuation=Actuation(mode="spring"))) as sim:
+        with pytest.raises(ValueError, match=r"Simulator\.stiffness"):
+            sim.step(stiffness=-5.0)
+    with Simulator(SimParams(mode="free")) as sim:
+        with pytest.raises(ValueError, match=r"Simulator\.stiffness = 100.0 is invalid: must be None"):
+            sim.step(stiffness=100.0)

@@ -37,6 +37,7 @@ from medaextra.control.cpg import MIN_OSCILLATING_MI, CPGParams, limit_cycle, pe
 from medaextra.control.feedback import (FeedbackParams, ForceParams, GateParams, cpg_input, filtered_force, gate,
                                         lowered)
 from medaextra.control.forward_model import ForwardModelParams, contact_error, forward_model_step
+from medaextra.control.impedance import ImpedanceParams
 from medaextra.control.learning import BudgetParams, DualRateParams, budget_step, dual_rate_step
 from medaextra.control.networks import NETWORKS, ONLINE_KERNELS, network_for, online_denominators
 from medaextra.control.premotor import PremotorNetwork
@@ -82,6 +83,8 @@ class ControllerParams:
         The touch-down gate and the held foot's descent.
     coordination : CoordinationParams
         A mechanism on the step phase (:mod:`medaextra.control.coordination`), after the gate.
+    impedance : ImpedanceParams
+        The joint springs' stiffness learner (:mod:`medaextra.control.impedance`; run by the walk's policy).
     initial_phases : ``"identical"`` or ``"random"``
         ``identical``: every CPG starts at (0, 0) (bug 5); ``random``: on its limit cycle at a phase
         drawn from the seed.
@@ -113,6 +116,7 @@ class ControllerParams:
     feedback: FeedbackParams = field(default_factory=FeedbackParams)
     gate: GateParams = field(default_factory=GateParams)
     coordination: CoordinationParams = field(default_factory=CoordinationParams)
+    impedance: ImpedanceParams = field(default_factory=ImpedanceParams)
     initial_phases: Literal["identical", "random"] = "identical"  # bug 5
     hold_angle_deg: float = 130.0  # feedback.hold_point: a loaded unit stops at 124-134 deg (alpha F 0.12-0.3)
     hold_lead: float = 0.06  # design choice: the hold point just before lift-off (chapter 9 moves it)
@@ -139,6 +143,7 @@ class ControllerParams:
         check_instance(owner, "feedback", self.feedback, FeedbackParams)
         check_instance(owner, "gate", self.gate, GateParams)
         check_instance(owner, "coordination", self.coordination, CoordinationParams)
+        check_instance(owner, "impedance", self.impedance, ImpedanceParams)
         if self.force.stand_window_s[1] > self.targets_start_s:
             raise invalid(owner, "force", self.force.stand_window_s,
                           f"a standing window that ends by targets_start_s ({self.targets_start_s})")

@@ -101,6 +101,9 @@ REGISTRY: dict[str, Preset] = {
     "scheduled": Preset("coordinated", sim_schedule=(("actuation.spring_nm_per_rad", SPRING_SCHEDULE),),
                         about="chapter 12's winner on joint springs that stiffen with speed (SPRING_SCHEDULE: "
                               "80 N m/rad up to MI 0.065, 145 at 0.1, 320 at 0.13)"),
+    "adapted": Preset("coordinated", controller=(("impedance.rule", "stance"),),
+                      about="chapter 12's winner on joint springs that learn their stiffness, one setting for every "
+                            "MI: softer while feet lose their load in commanded stance (medaextra.control.impedance)"),
 }
 """Every preset, by name (a new preset is one entry; the command line offers these names)."""
 

@@ -53,6 +53,20 @@ def weightings() -> dict:
             "normalised, back to front": CoordinationParams(weighting="back-to-front").weights()}
 
 
+def input_glue(inputs) -> dict:
+    """The neighbour input of a fore, a middle and a hind leg (LF, LM, LH) under the first weighting of
+    ``inputs`` (:func:`~medaextra.experiments.coordination.neighbour_input` of :func:`weightings`)."""
+    raw = inputs.iloc[0]
+    return {"fore_in": (raw["LF"], ".1f"), "middle_in": (raw["LM"], ".1f"), "hind_in": (raw["LH"], ".1f")}
+
+
+def fore_input_low(inputs) -> bool:
+    """Whether under the first weighting of ``inputs`` a fore leg gets under half a middle leg's neighbour input
+    while under the second (normalised) every leg gets 1."""
+    raw = inputs.iloc[0]
+    return bool(raw["LF"] < 0.5 * raw["LM"] and np.allclose(inputs.iloc[1], 1.0))
+
+
 def pulse_glue(in_stance: dict) -> dict:
     """The largest phase change a pulse in stance gives, per mechanism (``in_stance``: name -> cycles), as
     the prose names them."""

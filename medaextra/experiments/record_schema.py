@@ -61,6 +61,7 @@ SPEC: dict[str, tuple] = {
     "contact_duty_factor": ("legs", 0.0, 1.0),
     "commanded_duty_factor": ("legs", 0.0, 1.0),
     "tcs": ("float", 0.0, 1.0),
+    "stiffness_final": ("float", 0.0, 1e5),  # N m/rad (Actuation's bound); None without the learner
     "contact_locked_variants": ("variants", None, None),
     "undefined": ("names", None, None),
 }

@@ -102,6 +102,9 @@ class SeedResult:
     tcs : float or None
         Median tripod coordination strength of the measured footfalls after the feedback onset
         (:func:`medaextra.analysis.footfalls.tripod_coordination`; None without a tripod step).
+    stiffness_final : float or None
+        The joint springs' stiffness at the end, N m/rad on the 18-kg scene (None without the stiffness
+        learner, :mod:`medaextra.control.impedance`).
     undefined : list of str (keys whose value was NaN or infinite, now None)
     """
 
@@ -126,6 +129,7 @@ class SeedResult:
     contact_duty_factor: list | None = None
     commanded_duty_factor: list | None = None
     tcs: float | None = None
+    stiffness_final: float | None = None
     undefined: list = ()
 
     def view(self, events: Events) -> GaitView:
@@ -256,7 +260,7 @@ class SelforgResult:
         "seed", "locked", "gait_class", "convergence_cycles", "convergence_s", "mean_phases",
         "contact_locked", "contact_gait_class", "contact_convergence_cycles", "contact_convergence_s",
         "contact_mean_phases", "contact_steps_per_cycle", "speed_bl_s", "heading_change_deg", "fell",
-        "alpha_final", "clean_share", "contact_duty_factor", "commanded_duty_factor", "tcs", "undefined",
+        "alpha_final", "clean_share", "contact_duty_factor", "commanded_duty_factor", "tcs", "stiffness_final", "undefined",
         "recovery", "contact_recovery", "speed_before_bl_s", "speed_after_bl_s")  # the last four: perturbed runs
     """Per-seed keys of :meth:`to_json` (with ``contact_class`` added)."""
 
@@ -306,6 +310,10 @@ class SelforgResult:
         for name in self.seeds[0].locked_variants if self.seeds else ():
             out[name] = float(np.mean([s.locked_variants[name] for s in self.seeds]))
         return out
+
+    def stiffness_final(self) -> np.ndarray:
+        """Final joint stiffness of every seed that learnt one, shape (seeds,), N m/rad (18-kg scene)."""
+        return np.array([s.stiffness_final for s in self.seeds if s.stiffness_final is not None], float)
 
     def alpha_final(self) -> np.ndarray:
         """Final alpha of every seed and leg, shape (seeds, 6)."""

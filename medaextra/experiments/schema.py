@@ -31,6 +31,7 @@ WALK_JSON_SCHEMA: tuple[tuple[str, str, str], ...] = (
     ("cost_of_transport", "1", "mean joint power / (m g v); null when the robot does not advance"),
     ("contact_fraction", "1, list of 6", "share of ticks in the controller's measured contact, per leg"),
     ("touchdowns", "count, list of 6", "touch-downs of the controller's measured contact, per leg"),
+    ("stiffness_final", "N m/rad", "the joint springs' final stiffness, 18-kg scene (null without the stiffness learner)"),
     ("failure", "text", "optional: the simulator's failure report when the walk stopped early"),
 )
 """``medaextra walk --json``: one object, keys in this order."""
@@ -84,6 +85,7 @@ SELFORG_SEED_SCHEMA: tuple[tuple[str, str, str], ...] = (
     ("contact_duty_factor", "1, list of 6", "measured stance share per leg after the feedback onset"),
     ("commanded_duty_factor", "1, list of 6", "commanded stance share per leg after the feedback onset"),
     ("tcs", "1", "median tripod coordination strength of the measured footfalls (null: no tripod step)"),
+    ("stiffness_final", "N m/rad", "the joint springs' final stiffness, 18-kg scene (null without the stiffness learner)"),
     ("recovery", "object", "optional (--knock/--disable): recovery on the commanded events"),
     ("contact_recovery", "object", "optional (--knock/--disable): recovery on the measured footfalls"),
     ("speed_before_bl_s", "BL/s", "optional (--knock/--disable): path speed before the perturbation"),

@@ -232,7 +232,8 @@ def run_seed(params: Cell, seed: int) -> SeedResult:
            **{f"contact_{k}": v for k, v in measured.summary().items()},
            "speed_bl_s": m["speed_bl_s"], "fell": m["fell"], "heading_change_deg": m["heading_change_deg"],
            "phases": commanded.phases, "cycle_starts": commanded.starts, "contact_phases": measured.phases,
-           "alpha_final": m["alpha_final"], "cost_of_transport": m["cost_of_transport"],
+           "alpha_final": m["alpha_final"], "stiffness_final": m["stiffness_final"],
+           "cost_of_transport": m["cost_of_transport"],
            "distance_m": m["distance_m"], "contact_locked_variants": sensitivity, **error_timing(rec, onset)}
     if perts:
         first = min(p.at_s for p in perts)

@@ -25,6 +25,7 @@ from dataclasses import replace
 
 import pandas as pd
 
+from medaextra.analysis.stats import shares_separated
 from medaextra.control.presets import SPRING_SCHEDULE, scheduled_value
 from medaextra.experiments.coordination import mechanism_row, winner_cells
 from medaextra.experiments.emergence import open_loop_tripod
@@ -135,3 +136,81 @@ def schedule_glue(numbers: dict, target: float = SPEED_CLASS_SHARE) -> dict:
 
 def _named(gait_class: str | None) -> str:
     return f"the {gait_class}" if gait_class else "no canonical class"
+
+
+ADAPTED_SHOWN: tuple[str, ...] = ("learnt spring [N m/rad]", "scheduled spring", "locked", "class", "in class",
+                                  "convergence [cycles]", "TCS", "duty", "speed [BL/s]")
+"""The columns of :func:`adapted_table`."""
+
+
+def adapted_table(sweep: dict) -> pd.DataFrame:
+    """The preset ``adapted`` over the MI sweep (``sweep``: MI -> result, in MI order), one row per MI: the
+    median over the seeds of the springs' final stiffness (:mod:`medaextra.control.impedance`), the
+    scheduled spring at that MI, and the mechanism table's columns named in :data:`ADAPTED_SHOWN`."""
+    rows = {mi: {"learnt spring [N m/rad]": _median(r.stiffness_final()), "scheduled spring": scheduled_spring(mi),
+                 **mechanism_row(r)} for mi, r in sweep.items()}
+    frame = pd.DataFrame.from_dict(rows, orient="index")[list(ADAPTED_SHOWN)]
+    frame.index = pd.Index([f"{mi:g}" for mi in frame.index], name="MI")
+    return frame
+
+
+def _median(values) -> float | None:
+    return float(pd.Series(values).median()) if len(values) else None
+
+
+def adapted_numbers(sweep: dict) -> dict:
+    """What chapter 12 claims of the ``adapted`` sweep (MI -> result, in MI order): the learner's settings
+    (``params``, :class:`~medaextra.control.impedance.ImpedanceParams`, the slowest cell's), the median learnt
+    spring per MI (``springs``) and the seeds' largest over smallest at each (``spread``), the slowest MI's share
+    of seeds in the tetrapod or wave class (``slow``), each MI's share in its majority canonical class
+    (``shares``; 0 without one) and class (``classes``), their worst (``worst``) and the distance of that to
+    :data:`~medaextra.experiments.targets.SPEED_CLASS_SHARE` (``gap``, 0 when met)."""
+    mis = sorted(sweep)
+    params = sweep[mis[0]].params.controller_params().impedance
+    finals = [sweep[mi].stiffness_final() for mi in mis]
+    shares = [sweep[mi].agreement("measured").majority_fraction for mi in mis]
+    return {"mis": mis, "params": params, "springs": [_median(k) for k in finals],
+            "slow": class_fraction(sweep[mis[0]], ("tetrapod", "wave")),
+            "spread": [float(k.max() / k.min()) if len(k) else None for k in finals],
+            "classes": [sweep[mi].agreement("measured").majority_class for mi in mis], "shares": shares,
+            "worst": min(shares), "gap": max(0.0, SPEED_CLASS_SHARE - min(shares))}
+
+
+def adapted_claim(numbers: dict, bound_tolerance: float = 0.05, rise_min: float = 2.0, short_of: float = 0.8) -> bool:
+    """Chapter 12's claim on the learnt springs of :func:`adapted_numbers`: at the slowest MI the median seed's
+    lies within ``bound_tolerance`` (a share) of the lower bound, at the fastest it is over ``rise_min`` times
+    that, and still under ``short_of`` times the scheduled spring at the fastest MI."""
+    s, low = numbers["springs"], numbers["params"].low_nm_per_rad
+    if None in (s[0], s[-1]):
+        return False
+    return bool(s[0] <= low * (1 + bound_tolerance) and s[-1] > rise_min * s[0]
+                and s[-1] < short_of * scheduled_spring(numbers["mis"][-1]))
+
+
+def adapted_glue(numbers: dict, scheduled: dict, n_seeds: int) -> dict:
+    """:func:`adapted_numbers` and the learner's settings as chapter 12's text names them, for
+    :func:`medaextra.notebook.glue_all`, with the slowest MI's share in the tetrapod or wave class against the
+    scheduled springs' (``scheduled``: :func:`schedule_numbers`, ``n_seeds`` seeds each)."""
+    def listed(values, fmt):
+        return ", ".join("-" if v is None else format(v, fmt) for v in values)
+
+    params = numbers["params"]
+    worst_mi = numbers["mis"][numbers["shares"].index(numbers["worst"])]
+    return {"ad_rate": (params.rate_per_s, "g"), "ad_u": (params.target, "g"), "ad_start": (params.start_nm_per_rad, "g"),
+            "ad_low": (params.low_nm_per_rad, "g"), "ad_high": (params.high_nm_per_rad, "g"),
+            "ad_mis": (listed(numbers["mis"], "g"), None), "ad_springs": (listed(numbers["springs"], ".0f"), None),
+            "ad_sched": (listed([scheduled_spring(mi) for mi in numbers["mis"]], ".0f"), None),
+            "ad_spread": (max(s for s in numbers["spread"] if s is not None), ".2f"),
+            "ad_classes": (", ".join(f"{_named(c)} in {s:.2f}" for c, s in zip(numbers["classes"], numbers["shares"])), None),
+            "ad_worst": (numbers["worst"], ".2f"), "ad_worst_mi": (worst_mi, "g"),
+            "ad_target": ("met" if numbers["gap"] == 0 else f"missed by {numbers['gap']:.2f}", None),
+            "ad_slow": (numbers["slow"], ".2f"), "ad_slow_vs": (_versus(numbers["slow"], scheduled["slow"], n_seeds), None)}
+
+
+def _versus(share: float, other: float, n_seeds: int) -> str:
+    """How a share compares with another of as many seeds, in words: by more than chance or not."""
+    if share == other:
+        return "as many as"
+    word, apart = ("fewer", shares_separated(share, n_seeds, other, n_seeds)) if share < other else \
+        ("more", shares_separated(other, n_seeds, share, n_seeds))
+    return f"{word} than, {'by more than chance,' if apart else 'though not by more than chance,'}"

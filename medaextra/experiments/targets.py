@@ -95,7 +95,8 @@ def median_cycles(result: SelforgResult, key: str) -> float | None:
 
 
 def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio: float | None,
-                model_distance: float | None, operating_mi: float = 0.1, onset_s: float = 3.0) -> pd.DataFrame:
+                model_distance: float | None, operating_mi: float = 0.1, onset_s: float = 3.0,
+                adapted: dict | None = None) -> pd.DataFrame:
     """Every target of the study, measured: rows of :func:`medaextra.experiments.emergence.target`.
 
     Parameters
@@ -106,6 +107,8 @@ def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio:
         or a lost leg's row: :func:`median_cycles`, the median seed's, a seed that never recovers counting as never)
     cot_ratio : cost of transport over the open-loop tripod's
     model_distance : the largest distance between the model's and the body's pattern over the mechanisms
+    adapted : MI -> the result of the adaptive body (the preset ``adapted``: one setting for every MI), or None
+        (its row then reads "not built")
     """
     here, slow, fast = sweep[operating_mi], sweep[min(sweep)], sweep[max(sweep)]
     duty_by_mi = [mean_duty(r) for r in sweep.values()]
@@ -129,7 +132,9 @@ def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio:
                CONTRALATERAL_ERROR, larger_is_better=False),
         target("largest leg distance from the tripod template [cycles]", template_error(pattern),
                TEMPLATE_ERROR, larger_is_better=False),
-        target("adaptive gain: worst share in class over MI (not built)", None, SPEED_CLASS_SHARE),
+        target("adaptive springs: worst share in one class over MI" + ("" if adapted else " (not built)"),
+               min(r.agreement("measured").majority_fraction for r in adapted.values()) if adapted else None,
+               SPEED_CLASS_SHARE),
         target("knock (half a cycle): median seed's cycles to return", median_cycles(knock, "returned_cycles"),
                KNOCK_CYCLES, larger_is_better=False),
         target("both middle legs off: median seed's cycles to relock", median_cycles(middle, "relocked_cycles"),

@@ -14,6 +14,7 @@ import numpy as np
 from medaextra.body.robot import RobotGeometry
 from medaextra.body.trajectories import JointTrajectory
 from medaextra.control.controller import Controller, ControllerParams, build_model
+from medaextra.control.impedance import impedance_step
 from medaextra.control.premotor import PremotorNetwork
 from medaextra.control.presets import PRESETS, SOFT_FEET, sim_changes  # noqa: F401 (SOFT_FEET: re-exported)
 from medaextra.legs import LEGS
@@ -84,7 +85,9 @@ class ControllerPolicy:
 
     Each tick: the controller steps with the measured foot forces and fresh force noise; its joint
     targets, clipped to the joint limits, are sent once ``t > params.targets_start_s`` (the start
-    pose before); a disabled leg is held folded up.
+    pose before); a disabled leg is held folded up. With ``params.impedance`` active the joint springs'
+    stiffness is sent too, from its start value, learnt after ``params.learning_start_s`` from the last
+    tick's measured contact and commanded stance (:func:`medaextra.control.impedance.impedance_step`).
 
     Parameters
     ----------
@@ -112,8 +115,15 @@ class ControllerPolicy:
         self.folded[:, 2] = self.lo[:, 2]
         self._signals: dict = {}
         self.extra_n, self.extra_until = np.zeros(6), -1.0
+        imp = self.params.impedance
+        self.stiffness = imp.start_nm_per_rad if imp.active else None
 
     def act(self, k: int, t: float, obs) -> Command:
+        if self.stiffness is not None and t > self.params.learning_start_s:  # last tick's contact and stance
+            net = self.controller.network
+            stance = net.phase(self.controller.state.o) < net.duty_factor
+            self.stiffness = float(impedance_step(self.stiffness, obs.contact, stance, self.controller.model.dt_s,
+                                                  self.params.impedance))
         force = obs.foot_force + self.extra_n if t <= self.extra_until else obs.foot_force
         out = self.controller.step(force, t, self.rng.normal(0.0, self.params.force.noise_n, 6))
         target = (np.minimum(np.maximum(out.targets, self.lo), self.hi)  # np.clip's values, without its overhead
@@ -124,7 +134,9 @@ class ControllerPolicy:
         self._signals = {"cpg": st.o, "network_targets": out.targets, "force_bar": out.force_bar,
                          "contact": out.contact, "predicted": out.predicted, "error": out.error,
                          "k_fast": st.k_fast, "k_slow": st.k_slow, "alpha": st.alpha, "fp": out.fp}
-        return Command(target)
+        if self.stiffness is not None:
+            self._signals["stiffness"] = self.stiffness
+        return Command(target, stiffness=self.stiffness)
 
     def signals(self) -> dict:
         return self._signals
@@ -196,7 +208,8 @@ def walk(params: ControllerParams, seconds: float = 60.0, seed: int = 0, sim: Si
     Trace
         Signals ``cpg`` (m, 6, 2), ``network_targets`` (m, 6, 3) rad, ``force_bar`` (m, 6) N,
         ``contact`` and ``predicted`` (m, 6) 0/1 (the controller's measured and predicted contact),
-        ``error``, ``k_fast``, ``k_slow``, ``alpha``, ``fp`` (m, 6).
+        ``error``, ``k_fast``, ``k_slow``, ``alpha``, ``fp`` (m, 6); with ``params.impedance`` active
+        ``stiffness`` (m,), N m/rad on the 18-kg scene.
     """
     check_in_range("walk", "seconds", seconds, 0.02, MAX_SECONDS)
     check_int("walk", "seed", seed, 0)
@@ -237,13 +250,15 @@ def _walk_item(item: tuple) -> Trace:
 
 
 def summary(trace: Trace) -> dict:
-    """What ``medaextra walk --json`` prints: the trace's metrics, the final alpha, and the contact
+    """What ``medaextra walk --json`` prints: the trace's metrics, the final alpha and joint stiffness
+    (None without the stiffness learner), and the contact
     fraction and touch-downs of the controller's measured contact (``F_bar`` above 5 N, as the original
     counted them)."""
     contact = trace["contact"]
+    stiffness = float(trace["stiffness"][-1]) if "stiffness" in trace.signals else None
     return {**trace.metrics(), "alpha_final": [round(float(v), 6) for v in trace["alpha"][-1]],
             "contact_fraction": [round(float(v), 4) for v in trace.contact_fraction(contact)],
-            "touchdowns": [int(v) for v in trace.touchdowns(contact)]}
+            "touchdowns": [int(v) for v in trace.touchdowns(contact)], "stiffness_final": stiffness}
 
 
 TRIPOD_OFFSETS: tuple[float, ...] = (0.0, 0.5, 0.0, 0.5, 0.0, 0.5)

@@ -35,12 +35,14 @@ from medaextra.validation import check_int, invalid
 
 @dataclass(frozen=True)
 class Command:
-    """What a policy sends for one tick: joint targets (6, 3), rad, and feed-forward velocities (6, 3),
-    rad/s. ``targets=None`` keeps the previous targets; ``velocities=None`` leaves them to the servo
-    (:class:`medaextra.sim.physics.Actuation`)."""
+    """What a policy sends for one tick: joint targets (6, 3), rad, feed-forward velocities (6, 3),
+    rad/s, and the joint springs' stiffness, N m/rad on the 18-kg scene (compliant joints only).
+    ``targets=None`` keeps the previous targets; ``velocities=None`` leaves them to the servo
+    (:class:`medaextra.sim.physics.Actuation`); ``stiffness=None`` keeps the springs as they are."""
 
     targets: np.ndarray | None = None
     velocities: np.ndarray | None = None
+    stiffness: float | None = None
 
 
 class Policy(Protocol):
@@ -128,7 +130,7 @@ def run(sim: Simulator, policy: Policy, ticks: int, record: tuple[str, ...] = OB
         for hook in hooks:
             hook.before(k, t, sim, policy)
         cmd = policy.act(k, t, obs)
-        obs = sim.step(cmd.targets, cmd.velocities)
+        obs = sim.step(cmd.targets, cmd.velocities, cmd.stiffness)
         row = {"targets": sim.targets, **{name: _observed(obs, name) for name in record}}
         _store(keep, row, k - 1, ticks)
         if has_signals:

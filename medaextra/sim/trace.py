@@ -49,6 +49,7 @@ WALK_CSV_SCHEMA: tuple[tuple[str, str, str], ...] = (
     ("k_slow_<LEG>", "1", "dual-rate learner, slow state"),
     ("alpha_<LEG>", "1", "feedback strength alpha"),
     ("fp_<LEG>", "1", "the premotor network's fourth output FP (the forward model's input)"),
+    ("stiffness", "N m/rad", "optional (the stiffness learner, preset adapted): the joint springs' stiffness, 18-kg scene"),
     ("force_<LEG>", "N", "DEPRECATED alias of foot_force_<LEG> (schema 1 name; removed in schema 3)"),
     ("o1_<LEG>", "1", "DEPRECATED alias of cpg1_<LEG> (schema 1 name; removed in schema 3)"),
     ("o2_<LEG>", "1", "DEPRECATED alias of cpg2_<LEG> (schema 1 name; removed in schema 3)"),
@@ -61,12 +62,12 @@ LEGACY_CSV_ALIASES: dict[str, str] = {"force": "foot_force", "o1": "cpg1", "o2":
 names (after all others, same values) for one schema version."""
 
 
-def schema_columns(schema=WALK_CSV_SCHEMA, legacy: bool = True) -> list[str]:
+def schema_columns(schema=WALK_CSV_SCHEMA, legacy: bool = True, optional: bool = False) -> list[str]:
     """The column names of a CSV schema in file order (``<LEG>`` expanded over LEGS); without
-    ``legacy`` the deprecated aliases are left out."""
+    ``legacy`` the deprecated aliases are left out, without ``optional`` the columns only some walks write."""
     out = []
     for name, _, meaning in schema:
-        if not legacy and meaning.startswith("DEPRECATED"):
+        if (not legacy and meaning.startswith("DEPRECATED")) or (not optional and meaning.startswith("optional")):
             continue
         out.extend([name.replace("<LEG>", leg) for leg in LEGS] if "<LEG>" in name else [name])
     return out
@@ -260,7 +261,8 @@ class Trace:
     # ---- tables ----
     def to_frame(self) -> pd.DataFrame:
         """Wide per-tick table: ``t``, body pose, per leg the foot force and contact, and every per-leg
-        policy signal (``alpha_RF``; two-column signals as ``cpg1_RF``, ``cpg2_RF``)."""
+        policy signal (``alpha_RF``; two-column signals as ``cpg1_RF``, ``cpg2_RF``), then every one-value
+        signal (``stiffness``)."""
         cols: dict[str, np.ndarray] = {"t": self.t}
         if self.base_pos is not None:
             for k, ax in enumerate("xyz"):
@@ -282,6 +284,7 @@ class Trace:
         for name, v in per_leg.items():
             for i, leg in enumerate(LEGS):
                 cols[f"{name}_{leg}"] = v[:, i]
+        cols.update({name: np.asarray(v) for name, v in self.signals.items() if np.ndim(v) == 1})  # e.g. stiffness
         return pd.DataFrame(cols)
 
     def to_csv(self, path, overwrite: bool = True, legacy_columns: bool = True) -> None:

@@ -39,7 +39,7 @@ from medaextra.sim.engine import _quiet_fd2, import_pybullet
 from medaextra.sim.frames import quat_to_matrix, rpy_from_quat
 from medaextra.sim.observation import Observation
 from medaextra.sim.physics import SimParams
-from medaextra.validation import invalid
+from medaextra.validation import check_in_range, invalid
 
 
 class SimulationFailure(RuntimeError):
@@ -136,7 +136,7 @@ class Simulator:
         self.weight_n = self.masses.total_kg * p.gravity_m_s2
         self.contact_threshold_n = p.contact_threshold_fraction * self.weight_n
         self._pos_gain = p.actuation.position_rate_per_s * p.physics_dt_s
-        mass_ratio = self.masses.total_kg / THESIS_SCENE_KG  # the spring and damper are given for the scene
+        mass_ratio = self._mass_ratio = self.masses.total_kg / THESIS_SCENE_KG  # spring, damper: for the scene
         self._spring = p.actuation.spring_nm_per_rad * mass_ratio
         self._damper = p.actuation.damper_nm * mass_ratio
         self._damper_forces = [self._damper] * 18
@@ -162,6 +162,7 @@ class Simulator:
             self.call(pb.resetJointState, self.robot, jid, float(q), 0.0)
         self.tick = 0
         self.failure = None
+        self._spring = p.actuation.spring_nm_per_rad * self._mass_ratio  # a stiffness sent since is forgotten
         self.targets = self.pose.copy()
         self._send(self.targets, None)
         self._force = np.zeros(6)
@@ -183,7 +184,8 @@ class Simulator:
                                      targetVelocity=float(v), force=a.max_torque_nm, maxVelocity=a.max_velocity_rad_s,
                                      positionGain=self._pos_gain, velocityGain=1.0, physicsClientId=cid)
 
-    def step(self, targets: np.ndarray | None = None, velocities: np.ndarray | None = None) -> Observation:
+    def step(self, targets: np.ndarray | None = None, velocities: np.ndarray | None = None,
+             stiffness: float | None = None) -> Observation:
         """Advance one control tick.
 
         Parameters
@@ -193,9 +195,14 @@ class Simulator:
         velocities : array, shape (6, 3), rad/s, optional
             Feed-forward target velocities (default: 0 for the position servo, as the original; for
             the spring mode see :class:`Actuation` ``damper_reference``).
+        stiffness : float, optional
+            The joint springs' stiffness from this tick on, N m/rad on the 18-kg scene (as
+            ``Actuation.spring_nm_per_rad``; kept when omitted). Compliant joints only.
         """
         if self.failure is not None:
             raise SimulationFailure(f"simulator stopped after a failure: {self.failure}")
+        if stiffness is not None:
+            self.spring_nm_per_rad = stiffness
         if targets is not None:
             t = np.asarray(targets, float)
             if t.shape != (6, 3) or not np.all(np.isfinite(t)):
@@ -271,6 +278,19 @@ class Simulator:
     def targets(self, value: np.ndarray) -> None:
         self._targets = value
         self._target_flat = np.asarray(value, float).ravel()
+
+    @property
+    def spring_nm_per_rad(self) -> float:
+        """The joint springs' stiffness, N m/rad on the 18-kg scene (the robot's own: this times its mass
+        over the scene's)."""
+        return self._spring / self._mass_ratio
+
+    @spring_nm_per_rad.setter
+    def spring_nm_per_rad(self, value: float) -> None:
+        if self.params.actuation.mode != "spring":
+            raise invalid("Simulator", "stiffness", value, "None: the joints are position servos, without springs")
+        check_in_range("Simulator", "stiffness", value, 0.0, 1e5, low_open=True)
+        self._spring = float(value) * self._mass_ratio
 
     @property
     def t(self) -> float:
