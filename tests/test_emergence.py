@@ -107,10 +107,12 @@ def test_the_settle_sentence_names_the_runs_that_end_off_the_budget():
 
 
 def test_the_antiphase_sentence_names_the_pairs_near_and_far():
-    assert E.antiphase_text(np.array(TRIPOD)) == "RF–LF, RM–LM, RH–LH, LM–LH, RM–RH are within 0.15 cycle of antiphase"
+    assert E.antiphase_text(np.array(TRIPOD)) == "RF–LF, RM–LM, RH–LH, LM–LH and RM–RH are within 0.15 cycle of antiphase"
     off = np.array(TRIPOD, dtype=float)
     off[0] = np.mod(off[0] + 0.3, 1.0)  # the right fore leg 0.3 cycle off: only RF-LF leaves antiphase
-    assert E.antiphase_text(off).endswith("and RF–LF (0.30 cycle) is not")
+    assert E.antiphase_text(off).endswith("; RF–LF (0.30 cycle) is not")
+    just = np.array(TRIPOD) + np.array([0.0, 0.0, 0.151, 0.0, 0.0, 0.0])  # RH–LH and RM–RH just over 0.15
+    assert E.antiphase_text(just).endswith("RH–LH (0.151 cycle) and RM–RH (0.151 cycle) are not")
     assert E.antiphase_text(np.zeros(6)).startswith("no pair is within 0.15 cycle")
     assert E.antiphase_text(None) == "no pattern is shared"
 

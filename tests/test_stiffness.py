@@ -170,12 +170,13 @@ def test_the_adapted_numbers_read_the_learnt_springs_and_the_worst_class_share(s
               for mi, r in adapted.items()}
     assert not K.adapted_claim(K.adapted_numbers(softer))  # 80 is not within 5 % of a bound of 50
     glue = K.adapted_glue(n, {"slow": 0.75}, 4)
-    assert glue["ad_slow"] == (0.75, ".2f") and glue["ad_slow_vs"] == ("as many as", None)
-    assert K.adapted_glue(n, {"slow": 1.0}, 4)["ad_slow_vs"][0] == "fewer than, though not by more than chance,"
-    assert K._versus(0.25, 1.0, 12) == "fewer than, by more than chance," and K._versus(0.9, 0.5, 12).startswith("more than")
+    assert glue["ad_slow"] == (0.75, ".2f") and glue["ad_slow_vs"] == ("the same share", None)
+    assert K.adapted_glue(n, {"slow": 1.0}, 4)["ad_slow_vs"][0] == "fewer, though not by more than chance"
+    assert K._versus(0.25, 1.0, 12) == "fewer, by more than chance" and K._versus(0.9, 0.5, 12).startswith("more, ")
     assert glue["ad_springs"] == ("80, 148, 205", None) and glue["ad_worst_mi"] == (0.05, "g")
     assert glue["ad_mis"] == ("0.05, 0.1, 0.15", None) and glue["ad_low"] == (80.0, "g") and glue["ad_u"] == (-0.01, "g")
-    assert glue["ad_classes"][0].startswith("the tetrapod in 0.75, the tripod in 1.00")
+    assert glue["ad_classes"][0] == "MI 0.05: the tetrapod (0.75); MI 0.1: the tripod (1.00); MI 0.15: the tripod (0.75)"
+    assert glue["ad_share"] == (0.8, "g")
     assert glue["ad_target"] == ("missed by 0.05", None)
     table = K.adapted_table(adapted)
     assert tuple(table.columns) == K.ADAPTED_SHOWN and list(table.index) == ["0.05", "0.1", "0.15"]

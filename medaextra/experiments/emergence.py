@@ -308,10 +308,15 @@ def antiphase_text(pattern: np.ndarray | None, tolerance: float = CLASS_DISTANCE
         return "no pattern is shared"
     names = [f"{LEGS[i]}–{LEGS[j]}" for i, j in ANTIPHASE_PAIRS]
     near = [n for n, e in zip(names, errors) if e <= tolerance]
-    far = [f"{n} ({e:.2f} cycle)" for n, e in zip(names, errors) if e > tolerance]
-    parts = ([f"{', '.join(near)} {'is' if len(near) == 1 else 'are'} within {tolerance:g} cycle of antiphase"]
-             if near else []) + ([f"{', '.join(far)} {'is' if len(far) == 1 else 'are'} not"] if far else [])
-    return " and ".join(parts) if near else f"no pair is within {tolerance:g} cycle of antiphase: " + ", ".join(far)
+    far = [f"{n} ({e:.3f} cycle)" if round(e, 2) <= tolerance else f"{n} ({e:.2f} cycle)"  # just over: 3 digits
+           for n, e in zip(names, errors) if e > tolerance]
+
+    def listed(items):
+        return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+    parts = ([f"{listed(near)} {'is' if len(near) == 1 else 'are'} within {tolerance:g} cycle of antiphase"]
+             if near else []) + ([f"{listed(far)} {'is' if len(far) == 1 else 'are'} not"] if far else [])
+    return "; ".join(parts) if near else f"no pair is within {tolerance:g} cycle of antiphase: " + listed(far)
 
 
 def robustness_table(reference: SelforgResult, cells: dict, pattern: np.ndarray | None) -> pd.DataFrame:

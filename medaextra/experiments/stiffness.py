@@ -17,6 +17,10 @@ scans of Cruse's rules on 20 seeds x 20 s, the share of seeds in the class named
 at MI 0.065 80 gives the tripod in 0.65; at MI 0.08 the schedule's 107.9 the tripod in 0.75 (140 in 0.15); at
 MI 0.1 145 the tripod in 1.00 (median TCS 0.75; the body's 200 also 1.00, TCS 0.68); at MI 0.13 320 the
 tripod in 0.75 (TCS 0.80), where 200, 260 (15-s walks), 400 and 500 give 0.60, 0.70, 0.00 and 0.00.
+
+The preset ``adapted`` replaces the knots by a learner with one setting for every MI
+(:mod:`medaextra.control.impedance`); :func:`adapted_numbers`, :func:`adapted_claim`, :func:`adapted_glue` and
+:func:`adapted_table` read its sweep beside the schedule's.
 """
 
 from __future__ import annotations
@@ -201,7 +205,9 @@ def adapted_glue(numbers: dict, scheduled: dict, n_seeds: int) -> dict:
             "ad_mis": (listed(numbers["mis"], "g"), None), "ad_springs": (listed(numbers["springs"], ".0f"), None),
             "ad_sched": (listed([scheduled_spring(mi) for mi in numbers["mis"]], ".0f"), None),
             "ad_spread": (max(s for s in numbers["spread"] if s is not None), ".2f"),
-            "ad_classes": (", ".join(f"{_named(c)} in {s:.2f}" for c, s in zip(numbers["classes"], numbers["shares"])), None),
+            "ad_classes": ("; ".join(f"MI {mi:g}: {_named(c) if c else 'none'} ({s:.2f})"
+                                     for mi, c, s in zip(numbers["mis"], numbers["classes"], numbers["shares"])), None),
+            "ad_share": (SPEED_CLASS_SHARE, "g"),
             "ad_worst": (numbers["worst"], ".2f"), "ad_worst_mi": (worst_mi, "g"),
             "ad_target": ("met" if numbers["gap"] == 0 else f"missed by {numbers['gap']:.2f}", None),
             "ad_slow": (numbers["slow"], ".2f"), "ad_slow_vs": (_versus(numbers["slow"], scheduled["slow"], n_seeds), None)}
@@ -210,7 +216,7 @@ def adapted_glue(numbers: dict, scheduled: dict, n_seeds: int) -> dict:
 def _versus(share: float, other: float, n_seeds: int) -> str:
     """How a share compares with another of as many seeds, in words: by more than chance or not."""
     if share == other:
-        return "as many as"
+        return "the same share"
     word, apart = ("fewer", shares_separated(share, n_seeds, other, n_seeds)) if share < other else \
         ("more", shares_separated(other, n_seeds, share, n_seeds))
-    return f"{word} than, {'by more than chance,' if apart else 'though not by more than chance,'}"
+    return f"{word}, {'by more than chance' if apart else 'though not by more than chance'}"
