@@ -32,3 +32,20 @@ def test_a_table_whose_angles_do_not_rise_uses_numpy_interp():
     assert table._lists is None
     o = np.full((6, 2), 0.3)
     assert np.array_equal(table(o), centre_phase(o[None], c)[0])
+
+
+def test_asking_again_for_the_last_states_gives_their_phases_as_a_new_array():
+    """A tick asks for the phase of the states the tick before asked for last: it is kept, not recomputed,
+    and handed out as a copy (changing it changes nothing kept)."""
+    table = PhaseTable.of(table_centres())
+    rng = np.random.default_rng(8)
+    a, b = rng.normal(0.0, 0.5, (2, 6, 2))
+    fresh_a, fresh_b = table(a[None])[0], table(b[None])[0]  # the batched path: never kept
+    first = table(a)
+    first[:] = -1.0
+    np.testing.assert_array_equal(table(a), fresh_a)
+    np.testing.assert_array_equal(table(b), fresh_b)
+    np.testing.assert_array_equal(table(a.copy()), fresh_a)  # by value, not by identity
+    changed = a.copy()
+    changed[5, 1] = np.nextafter(changed[5, 1], 2.0)  # one bit of one state
+    np.testing.assert_array_equal(table(changed), table(changed[None])[0])

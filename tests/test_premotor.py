@@ -128,3 +128,21 @@ def test_params_and_metadata_are_checked_when_the_network_is_made():
         with pytest.raises(ValueError, match=f"PremotorNetwork.{field} = .*{allowed}"):
             dataclasses.replace(net, **{field: value})
 
+
+
+def test_duty_is_computed_once_read_only_and_in_stance_is_the_phase_below_it():
+    net = N.shipped_network("corrected")
+    duty = net.duty_factor
+    assert net.duty_factor is duty  # a walk asks every tick: one computation
+    labels = net.predict(np.swapaxes(net.centers, 0, 1))[..., 3]
+    np.testing.assert_array_equal(duty, (labels > 0.5).mean(axis=0))
+    with pytest.raises(ValueError, match="read-only"):
+        duty[0] = 0.0
+    rng = np.random.default_rng(3)
+    o = rng.uniform(-1, 1, (50, 6, 2))
+    stance = net.in_stance(o)
+    assert stance.shape == (50, 6) and stance.dtype == bool
+    np.testing.assert_array_equal(stance, net.phase(o) < duty)
+    # at the centres themselves the stance is where the contact label says so, up to the interpolation
+    at_centres = net.in_stance(np.swapaxes(net.centers, 0, 1))
+    assert np.mean(at_centres == (labels > 0.5)) > 0.9

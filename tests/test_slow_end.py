@@ -171,8 +171,9 @@ def test_unloaded_in_stance_counts_off_ticks_in_the_commanded_stance_after_the_o
     contact[:, 2] = phase[:, 2] >= 0.5  # RH in contact only in the second half of each step
     contact[t <= 3.0, 3] = False  # LF off before the onset only: not counted
     monkeypatch.setattr(E, "walk", lambda params, seconds, seed, sim: _Trace(t, contact))
-    monkeypatch.setattr(E, "step_phases", lambda cpg, network: phase)
     duty = E.network_for(cells[E.SOFT].controller_params()).duty_factor
+    stub = type("Net", (), {"in_stance": lambda self, cpg: phase < duty})()  # the network's stance on these phases
+    monkeypatch.setattr(E, "network_for", lambda params: stub)
     off = E.unloaded_in_stance(cells[E.SOFT], seed=1)
     assert off.shape == (6,) and off[0] == 1.0 and off[3] == off[4] == off[5] == 0.0
     assert off[1] == pytest.approx(0.5, abs=0.1)

@@ -70,3 +70,10 @@ def test_rough_ground_has_its_blocks_where_it_says_and_the_robot_stands_on_it():
         Rough(block_m=0.105)
     with pytest.raises(ValueError, match=r"Rough\.max_height_m"):
         Rough(max_height_m=0.0)
+
+
+@pytest.mark.parametrize("terrain", [Plane(), Slope(angle_deg=8.0), Rough(seed=3)])
+def test_the_height_under_one_point_is_height_at_as_a_float(terrain):
+    for x, y in POINTS:
+        h = terrain.height_under(float(x), float(y))
+        assert type(h) is float and h == float(terrain.height_at(x, y))

@@ -250,7 +250,7 @@ def cruse_rates(psi: np.ndarray, duty: np.ndarray, period_s: float,
     swing = psi >= duty
     opens = params.rule2_delay_s / (duty * period_s)  # share of stance
     early = (~swing & (stance_share >= opens) & (stance_share < opens + 0.3)).astype(float)
-    late = np.where(~swing, np.clip((stance_share - 0.6) / 0.4, 0.0, 1.0), 0.0)
+    late = np.where(~swing, np.minimum(np.maximum((stance_share - 0.6) / 0.4, 0.0), 1.0), 0.0)  # np.clip's values
     excitation = (params.rule2_weight * (early @ posterior.T) + params.rule2_contra * (early @ contralateral.T)
                   + params.rule3_weight * (late @ anterior.T) + params.rule3_contra * (late @ contralateral.T))
     if params.antiphase_weight:  # off by default: the other cells' rates stay bit for bit as they were

@@ -56,12 +56,23 @@ class PhaseTable:
             angles.append(np.r_[a, a[0] + 2 * np.pi])
         return cls(direction=direction, angles=tuple(angles), samples=np.arange(c.shape[1] + 1, dtype=float))
 
+    @cached_property
+    def _last(self) -> list:
+        """The last tick's six states (as bytes) and their phases: a tick asks for the phase of the state
+        it starts from, which the tick before computed last."""
+        return [None, None]
+
     def __call__(self, o: np.ndarray) -> np.ndarray:
         o = np.asarray(o, float)
         n = len(self.samples) - 1
+        if o.shape == (6, 2) and self._lists is not None:  # one tick's six states: plain floats
+            key, last = o.tobytes(), self._last
+            if key != last[0]:
+                ang = np.arctan2(o[..., 1], o[..., 0])
+                phases = [_interp(self._lists[i], a) for i, a in enumerate(ang.tolist())]
+                last[0], last[1] = key, np.mod(np.array(phases) / n, 1.0)
+            return last[1].copy()
         ang = np.arctan2(o[..., 1], o[..., 0])
-        if ang.shape == (6,) and self._lists is not None:  # one tick's six states: plain floats
-            return np.mod(np.array([_interp(self._lists[i], a) for i, a in enumerate(ang.tolist())]) / n, 1.0)
         out = np.empty(ang.shape)
         for i, xp in enumerate(self.angles):
             x = xp[0] + np.mod(self.direction[i] * ang[..., i] - xp[0], 2 * np.pi)

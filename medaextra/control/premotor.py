@@ -89,11 +89,19 @@ class PremotorNetwork:
             raise invalid("PremotorNetwork", "metadata", self.metadata,
                           f"JSON-serialisable values (strings, finite numbers, lists, dicts, None): {exc}") from None
 
-    @property
+    @cached_property
     def duty_factor(self) -> np.ndarray:
-        """Stance fraction per leg, shape (6,): the share of centres whose contact label exceeds 0.5."""
+        """Stance fraction per leg, shape (6,): the share of centres whose contact label exceeds 0.5
+        (computed on the first call; read-only)."""
         labels = self.predict(np.swapaxes(self.centers, 0, 1))[..., 3]  # (N, 6) at the centres
-        return (labels > 0.5).mean(axis=0)
+        duty = (labels > 0.5).mean(axis=0)
+        duty.flags.writeable = False
+        return duty
+
+    def in_stance(self, o: np.ndarray) -> np.ndarray:
+        """Commanded stance of CPG states ``o`` (..., 6, 2): the target phase (:meth:`phase`) below the leg's
+        :attr:`duty_factor` (phase 0 is touch-down). Shape (..., 6), bool."""
+        return self.phase(o) < self.duty_factor
 
     def phase(self, o: np.ndarray) -> np.ndarray:
         """Target phase (cycles, [0, 1)) the network associates with CPG states ``o`` (..., 6, 2);

@@ -39,7 +39,6 @@ from medaextra.control.controller import ADAPTIVE
 from medaextra.control.presets import PRESETS, preset, sim_changes, with_overrides
 from medaextra.control.cpg import MIN_OSCILLATING_MI
 from medaextra.control.networks import network_for
-from medaextra.control.premotor import PremotorNetwork
 from medaextra.experiments.cluster import cached_groups, compute
 from medaextra.experiments.results import SeedResult, SelforgResult
 from medaextra.experiments.walk import Perturbation, summary, walk
@@ -214,7 +213,7 @@ def run_seed(params: Cell, seed: int) -> SeedResult:
     sp = params.sim_params()
     rec = walk(cp, seconds=params.seconds, seed=seed, sim=sp, network=network, perturbations=perts)
     onset = cp.learning_start_s
-    stance = commanded_stance(rec["cpg"], network)
+    stance = network.in_stance(rec["cpg"])
     steps = footfalls(rec.foot_force, rec.dt, rec.weight_n, params.footfalls)
     commanded = analyse(stance, rec.t, onset_s=onset)
     measured = analyse_footfalls(steps, rec.t, onset_s=onset)
@@ -302,12 +301,6 @@ def _has_nonfinite(value) -> bool:
     if isinstance(value, (float, np.floating)):
         return not np.isfinite(value)
     return False
-
-
-def commanded_stance(cpg: np.ndarray, network: PremotorNetwork) -> np.ndarray:
-    """Commanded stance per tick and leg: the network's phase of the CPG state below the leg's duty
-    factor (phase 0 is touch-down in the corrected trajectories). Shape (m, 6), bool."""
-    return network.phase(cpg) < network.duty_factor
 
 
 CACHE_NAMESPACE = "selforg.run_seed"

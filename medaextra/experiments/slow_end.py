@@ -22,8 +22,7 @@ from medaextra.analysis.phase_model import Prediction
 from medaextra.analysis.stats import shares_separated
 from medaextra.control.cpg import period
 from medaextra.control.networks import network_for
-from medaextra.experiments.coordination import (fitted_cells, mechanism_cell, pattern_distance, phases_text, predictions,
-                                                step_phases)
+from medaextra.experiments.coordination import (fitted_cells, mechanism_cell, pattern_distance, phases_text, predictions)
 from medaextra.experiments.results import SelforgResult
 from medaextra.experiments.selforg import Cell
 from medaextra.experiments.targets import pattern_report, template_error
@@ -78,7 +77,7 @@ def unloaded_in_stance(cell: Cell, seed: int, onset_s: float = 3.0) -> np.ndarra
     params = cell.controller_params()
     trace = walk(params, seconds=cell.seconds, seed=seed, sim=cell.sim_params())
     network = network_for(params)
-    counted = (step_phases(np.asarray(trace.signals["cpg"]), network) < network.duty_factor) & (trace.t > onset_s)[:, None]
+    counted = network.in_stance(trace.signals["cpg"]) & (trace.t > onset_s)[:, None]
     return (counted & ~np.asarray(trace.contact, bool)).sum(axis=0) / counted.sum(axis=0)
 
 

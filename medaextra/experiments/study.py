@@ -16,7 +16,7 @@ import pandas as pd
 from medaextra.analysis.footfalls import footfalls, unloading_runs
 from medaextra.control.networks import network_for
 from medaextra.experiments.results import SelforgResult
-from medaextra.experiments.selforg import Cell, commanded_stance, run_cells, run_seeds
+from medaextra.experiments.selforg import Cell, run_cells, run_seeds
 from medaextra.experiments.walk import walk
 from medaextra.legs import LEGS
 from medaextra.sim.trace import Trace
@@ -267,7 +267,7 @@ def unloading(params: Cell, seed: int) -> Unloading:
     ff = params.footfalls
     tr = walk(cp, seconds=params.seconds, seed=seed, sim=params.sim_params(), network=network)
     after = tr.t > cp.learning_start_s
-    stance, swing = unloading_runs(tr.foot_force[after], commanded_stance(tr["cpg"], network)[after],
+    stance, swing = unloading_runs(tr.foot_force[after], network.in_stance(tr["cpg"])[after],
                                    ff.threshold_fraction * tr.weight_n)
     shortest = ff.min_swing_s / tr.dt
     return Unloading(trace=tr, footfalls=footfalls(tr.foot_force, tr.dt, tr.weight_n, ff), stance_runs=stance,

@@ -120,8 +120,7 @@ class ControllerPolicy:
 
     def act(self, k: int, t: float, obs) -> Command:
         if self.stiffness is not None and t > self.params.learning_start_s:  # last tick's contact and stance
-            net = self.controller.network
-            stance = net.phase(self.controller.state.o) < net.duty_factor
+            stance = self.controller.network.in_stance(self.controller.state.o)
             self.stiffness = float(impedance_step(self.stiffness, obs.contact, stance, self.controller.model.dt_s,
                                                   self.params.impedance))
         force = obs.foot_force + self.extra_n if t <= self.extra_until else obs.foot_force

@@ -56,6 +56,10 @@ class Terrain:
         """Ground height (m, world z) under the world points ``(x, y)`` (arrays of one shape, m)."""
         raise NotImplementedError
 
+    def height_under(self, x: float, y: float) -> float:
+        """:meth:`height_at` of one point, as a float (m)."""
+        return float(self.height_at(x, y))
+
     def _surface(self, call: Callable, pb, orientation=(0.0, 0.0, 0.0, 1.0)) -> int:
         col = call(pb.createCollisionShape, pb.GEOM_PLANE)
         vis = call(pb.createVisualShape, pb.GEOM_BOX, halfExtents=[FLOOR_HALF_EXTENT_M, FLOOR_HALF_EXTENT_M, 0.001],
@@ -75,6 +79,9 @@ class Plane(Terrain):
 
     def height_at(self, x, y) -> np.ndarray:
         return np.zeros(np.broadcast(np.asarray(x, float), np.asarray(y, float)).shape)
+
+    def height_under(self, x: float, y: float) -> float:
+        return 0.0  # the floor everywhere (the simulator asks every tick: no arrays)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -121,7 +121,7 @@ class Simulator:
         self.foot_links = np.array([names[f"{leg}_foot"] for leg in LEGS])
         self._foot_slot = {int(link): i for i, link in enumerate(self.foot_links)}
         self._foot_list = [int(v) for v in self.foot_links]
-        self._q_read: np.ndarray | None = None
+        self._q_read: list | None = None
         self.engine_s = 0.0  # wall time inside pybullet's stepSimulation, s
         self.step_s = 0.0  # wall time inside step(), s (the engine's share of it: engine_s / step_s)
         for link in range(-1, self.call(pb.getNumJoints, self.robot)):
@@ -249,10 +249,10 @@ class Simulator:
         pb = self._pb
         q = self._q_read
         if q is None:
-            states = pb.getJointStates(self.robot, self._joint_list, physicsClientId=self.client)
-            q = np.array([st[0] for st in states])
-        tau = np.minimum(np.maximum(self._spring * (self._target_flat - q), -self._tau_max), self._tau_max)
-        pb.setJointMotorControlArray(self.robot, self._joint_list, pb.TORQUE_CONTROL, forces=tau.tolist(),
+            q = [st[0] for st in pb.getJointStates(self.robot, self._joint_list, physicsClientId=self.client)]
+        k, m = self._spring, self._tau_max  # 18 joints: plain floats, the same operations as numpy's, fewer calls
+        tau = [min(max(k * (target - angle), -m), m) for target, angle in zip(self._target_list, q)]
+        pb.setJointMotorControlArray(self.robot, self._joint_list, pb.TORQUE_CONTROL, forces=tau,
                                      physicsClientId=self.client)
 
     def step_bare(self, n_ticks: int) -> None:
@@ -277,7 +277,7 @@ class Simulator:
     @targets.setter
     def targets(self, value: np.ndarray) -> None:
         self._targets = value
-        self._target_flat = np.asarray(value, float).ravel()
+        self._target_list = np.asarray(value, float).ravel().tolist()  # what the springs pull towards, per joint
 
     @property
     def spring_nm_per_rad(self) -> float:
@@ -300,7 +300,8 @@ class Simulator:
     def _observe(self) -> Observation:
         pb, cid, robot = self._pb, self.client, self.robot
         states = pb.getJointStates(robot, self._joint_list, physicsClientId=cid)
-        flat = np.array([s[0] for s in states])
+        angles = [s[0] for s in states]
+        flat = np.array(angles)
         q = flat.reshape(6, 3)
         qd = np.array([s[1] for s in states]).reshape(6, 3)
         tau = np.array([s[3] for s in states]).reshape(6, 3)
@@ -313,7 +314,7 @@ class Simulator:
         vel, ang = pb.getBaseVelocity(robot, physicsClientId=cid)
         rpy = rpy_from_quat(quat)
         failure = self._check(q, qd, pos, rot[2, 2])
-        self._q_read = flat  # the angles the next spring torque starts from (no step in between)
+        self._q_read = angles  # the angles the next spring torque starts from (no step in between)
         obs = Observation(t=self.t, q=q, qd=qd, tau=tau, foot_force=self._force.copy(),
                           contact=self._force > self.contact_threshold_n, foot_pos=feet, base_pos=pos,
                           base_quat=quat, base_vel=np.array(vel), base_ang_vel=np.array(ang), rpy=rpy,
@@ -334,7 +335,7 @@ class Simulator:
         if not math.isfinite(float(q.sum() + qd.sum() + pos.sum())) and not (
                 np.all(np.isfinite(q)) and np.all(np.isfinite(qd)) and np.all(np.isfinite(pos))):
             return "the state is not finite (NaN or inf)"
-        height = pos[2] - float(self.terrain.height_at(pos[0], pos[1]))
+        height = pos[2] - self.terrain.height_under(float(pos[0]), float(pos[1]))
         if height < 0.0:
             return f"the body went through the floor (body axis {height:.4f} m above the ground)"
         if self.params.mode == "free" and height > FLOAT_AWAY_M:
