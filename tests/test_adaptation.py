@@ -77,3 +77,17 @@ def test_contact_and_path_numbers_of_known_runs():
     assert p["thesis_distance_seeds"] == pytest.approx(0.3) and p["corr_distance_seeds"] == pytest.approx(0.4)
     assert p["n_walks"] == 12 and not p["straight"].any() and p["corr_rate_both"] == 2.0
     assert p["thesis_speed_bl"] == runs[("thesis", "adaptive")].metrics()["speed_bl_s"]
+
+
+def test_the_corrected_preset_is_farther_per_run_only_where_its_distances_lie_apart():
+    runs = {key: run() for key in KEYS if key[1] != "open loop" and key != A.POLARITY}
+    over = {key: seeds(0.1 if key[0] == "corrected" else 0.0) for key in runs}
+    spread = seeds(0.0, n=5)
+    spread["distance_m"] = [0.1, 0.5, 0.2, 0.6, 0.3]  # with the learner the corrected runs overlap the thesis ones
+    over[("corrected", "adaptive")] = spread
+    p = A.path_numbers(runs, over)
+    assert p["farther"] == {"fixed 0.1": True, "adaptive": False}
+    assert p["thesis_fixed_distance_seeds"] == pytest.approx(0.3)
+    assert A.distance_verdict(False, 0.3) == "is not apart from the thesis preset's 0.3 m over these seeds"
+    assert A.distance_verdict(True, 2.04).startswith("lies above the thesis preset's 2.0 m")
+    assert p["fixed_distance_ratio"] == pytest.approx(0.4 / 0.3)

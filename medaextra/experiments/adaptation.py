@@ -169,9 +169,12 @@ def path_numbers(runs: dict, over: dict) -> dict:
     dict
         ``thesis_speed_bl``, ``thesis_distance``, ``corr_distance``, ``corr_heading`` (drawn adaptive runs);
         ``thesis_speed_seeds``, ``thesis_distance_seeds``, ``corr_distance_seeds``, ``corr_rate_seeds``,
-        ``corr_fixed_distance_seeds``, ``corr_fixed_rate_seeds`` (seed medians; rate: |heading change| per
-        second after the onset, deg/s), ``thesis_speed_interval`` (the bootstrap interval of the thesis
-        adaptive runs' median speed); both runs of a preset pooled: ``both`` ({preset: seed rows}) and
+        ``corr_fixed_distance_seeds``, ``corr_fixed_rate_seeds``, ``thesis_fixed_distance_seeds`` (seed
+        medians; rate: |heading change| per second after the onset, deg/s), ``thesis_speed_interval`` (the
+        bootstrap interval of the thesis adaptive runs' median speed); ``fixed_distance_ratio`` (the corrected
+        preset's median distance at alpha 0.1 over the thesis preset's); ``farther`` ({run label: whether the
+        corrected preset's distances lie above the thesis preset's by more than the seeds' spread,
+        :func:`medaextra.analysis.stats.separated`}); both runs of a preset pooled: ``both`` ({preset: seed rows}) and
         ``corr_rate_both`` (the corrected preset's median rate); ``straight`` (per walk of every run and
         seed: turning by less than 1 deg/s and advancing at least 0.1 BL/s) and ``n_walks``.
     """
@@ -186,9 +189,23 @@ def path_numbers(runs: dict, over: dict) -> dict:
     for name, label in (("corr", "adaptive"), ("corr_fixed", "fixed 0.1")):
         out[f"{name}_distance_seeds"] = float(over[("corrected", label)]["distance_m"].map(abs).median())
         out[f"{name}_rate_seeds"] = float(over[("corrected", label)]["heading_rate_deg_s"].map(abs).median())
+    out["thesis_fixed_distance_seeds"] = float(over[("thesis", "fixed 0.1")]["distance_m"].map(abs).median())
+    out["fixed_distance_ratio"] = out["corr_fixed_distance_seeds"] / max(out["thesis_fixed_distance_seeds"], 1e-9)
+    out["farther"] = {label: stats.separated(over[("thesis", label)]["distance_m"].map(abs),
+                                             over[("corrected", label)]["distance_m"].map(abs))
+                      for label in ("fixed 0.1", "adaptive")}
     walks = pd.concat(over.values())
     out["straight"] = (walks["heading_rate_deg_s"] < 1.0) & (walks["speed_bl_s"] >= 0.1)
     out["n_walks"] = len(out["straight"])
     out["both"] = {name: pd.concat([over[(name, k)] for k in ("fixed 0.1", "adaptive")]) for name in ("thesis", "corrected")}
     out["corr_rate_both"] = float(out["both"]["corrected"]["heading_rate_deg_s"].median())
     return out
+
+
+def distance_verdict(farther: bool, thesis_m: float) -> str:
+    """How the corrected preset's median distance with the learner compares with the thesis preset's
+    (``thesis_m``, m), as the words that follow it in chapter 8: above it by more than the seeds' spread,
+    or not apart from it (``farther``: :func:`path_numbers`' ``farther["adaptive"]``)."""
+    if farther:
+        return f"lies above the thesis preset's {thesis_m:.1f} m by more than the seeds' spread"
+    return f"is not apart from the thesis preset's {thesis_m:.1f} m over these seeds"

@@ -22,7 +22,7 @@ from medaextra.analysis.phase_model import Prediction
 from medaextra.analysis.stats import shares_separated
 from medaextra.control.cpg import period
 from medaextra.control.networks import network_for
-from medaextra.experiments.coordination import (fitted_cells, mechanism_cell, pattern_distance, phases_text, predictions)
+from medaextra.experiments.coordination import fitted_cells, mechanism_cell, pattern_distance, phases_text, predictions
 from medaextra.experiments.results import SelforgResult
 from medaextra.experiments.selforg import Cell
 from medaextra.experiments.targets import pattern_report, template_error
