@@ -6,6 +6,7 @@ import pytest
 
 from medaextra.control import presets
 from medaextra.experiments import replicates as R
+from medaextra.experiments.walk import walk
 
 
 def test_rows_per_seed_on_one_and_two_workers_and_from_the_cache(tmp_path):
@@ -17,8 +18,8 @@ def test_rows_per_seed_on_one_and_two_workers_and_from_the_cache(tmp_path):
     assert again.equals(one)
     row = one.loc[1]
     assert 0.0 <= row["contact_fraction"] <= 1.0 and 0.0 <= row["agreement"] <= 1.0
-    assert row["heading_rate_deg_s"] == pytest.approx(abs(row["heading_change_deg"]) / (5.0 - p.learning_start_s),
-                                                     rel=1e-2)
+    turn = walk(p, seconds=5.0, seed=1).turn_deg(p.learning_start_s)  # after the onset, not since the release
+    assert row["heading_rate_deg_s"] == pytest.approx(abs(turn) / (5.0 - p.learning_start_s), rel=1e-2)
     assert row["alpha_fore"] == pytest.approx((row["alpha_RF"] + row["alpha_LF"]) / 2)
     assert row["alpha_RF"] == pytest.approx(0.1)  # fixed alpha
     assert one.loc[1, "distance_m"] != one.loc[2, "distance_m"]  # two seeds, two walks

@@ -1,6 +1,7 @@
 """Typed study results: a seed's record survives JSON, and a cell's agreement has known answers."""
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -12,11 +13,12 @@ from medaextra.experiments.results import Agreement, SeedResult, SelforgResult
 TRIPOD = gait.TEMPLATES["tripod"]
 
 
-def seed_record(seed, contact, heading=0.0, speed=0.3):
-    """A flat record of one seed whose commanded and measured events are the synthetic ``contact``."""
+def seed_record(seed, contact, heading=0.0, speed=0.3, rate=0.0):
+    """A flat record of one seed whose commanded and measured events are the synthetic ``contact`` (``heading``:
+    its turn since the release, deg; ``rate``: its turn per second after the feedback onset, deg/s)."""
     summary = gait.analyse(*contact).summary()
     return {"seed": seed, **summary, **{f"contact_{k}": v for k, v in summary.items()}, "speed_bl_s": speed,
-            "fell": False, "heading_change_deg": heading, "alpha_final": [0.03] * 6, "cost_of_transport": 2.0,
+            "fell": False, "heading_change_deg": heading, "heading_rate_deg_s": rate, "alpha_final": [0.03] * 6, "cost_of_transport": 2.0,
             "distance_m": 1.0, "cycle_starts": [], "contact_locked_variants": {"v": summary["locked"]}}
 
 
@@ -57,16 +59,19 @@ def test_agreement_and_the_table_row_of_known_seeds():
     good = footfalls.synthetic_contact(TRIPOD, 0.45, 0.6, 12.0)
     bad = footfalls.synthetic_contact(TRIPOD, 0.45, 0.6, 12.0, jitter_s=0.05)
     cell = SelforgResult(params=selforg.Cell(seconds=12.0),
-                         seeds=[SeedResult.from_json(seed_record(i, good if i < 8 else bad, heading=5.0 * i))
-                                for i in range(10)])
+                         seeds=[SeedResult.from_json(seed_record(i, good if i < 8 else bad, heading=5.0 * i,
+                                                                rate=0.3 * (9 - i))) for i in range(10)])
     a = cell.agreement("commanded")
     assert isinstance(a, Agreement) and a.fraction_locked == 0.8 and a.majority_class == "tripod"
     assert a.majority_fraction == 0.8 and a.cluster_fraction == 1.0 and len(a.cluster_seeds) == 10
     assert cell.locked_in_cluster() == 0.8
     np.testing.assert_allclose(cell.cluster_mean(), TRIPOD, atol=0.02)
     assert cell.mean_heading_deg() == pytest.approx(22.5)
-    assert cell.straight_fraction(onset_s=3.0) == 0.2  # |heading| < 9 deg: seeds 0 and 1
+    # straight: under 1 deg/s after the onset (seeds 6-9), whatever the turn before it (seed 9: 45 deg)
+    assert cell.straight_fraction() == 0.4 and cell.straight_fraction(max_rate_deg_s=0.5) == 0.2
+    unknown = replace(cell, seeds=[replace(s, heading_rate_deg_s=None) for s in cell.seeds])
+    assert unknown.straight_fraction() == 0.0  # a seed without the rate is not counted straight
     assert cell.sensitivity() == {"as defined": 0.8, "v": 0.8}
-    row = cell.row(onset_s=3.0)
+    row = cell.row()
     assert row["measured: majority class"] == "tripod" and row["falls"] == 0
     assert cell.aggregate["contact_fraction_locked"] == 0.8 and cell.alpha_final().shape == (10, 6)

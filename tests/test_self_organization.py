@@ -75,12 +75,12 @@ def test_feet_glue_reads_the_four_cells_and_the_gap_decides_the_sentence(shares,
 def test_toward_glue_says_whether_the_tegotae_cell_beats_its_control_by_more_than_chance():
     p = preset("selforg")
     many, none = cell([[1.0] * 6] * 10), cell([[1.0] * 6] * 10, n_good=0, bad=scattered)
-    g = S.toward_glue(many, none, p, 0.2, 0.01, 3.0)
+    g = S.toward_glue(many, none, p, 0.2, 0.01)
     assert g["tg_verdict"] == "more than without coupling by more than chance over 10 seeds"
     assert g["tg_cluster"][0] == 1.0 and g["ctl_cluster"][0] < 1.0 and g["tg_gain"] == (0.01, "g")
     duties = [float(v) for v in g["duty_by_mi"].split(", ")]
     assert duties == sorted(duties, reverse=True)  # a fixed swing: the stance share falls with MI
-    assert S.toward_glue(many, many, p, 0.2, 0.01, 3.0)["tg_verdict"] == "a difference that 10 seeds do not tell from chance"
+    assert S.toward_glue(many, many, p, 0.2, 0.01)["tg_verdict"] == "a difference that 10 seeds do not tell from chance"
 
 
 def test_summary_glue_counts_falls_and_compares_the_neighbour_term_with_the_decoupled_cells():
@@ -90,7 +90,7 @@ def test_summary_glue_counts_falls_and_compares_the_neighbour_term_with_the_deco
     for n_good, sentence in ((4, "does the most"), (0, "no better")):
         best = cell([[1.0] * 6] * 4, n_good=n_good)
         g = S.summary_glue({"main": main, "neighbour": {"g": best}}, {"knock": cell([[1.0] * 6] * 2, falls=2)}, "fixed",
-                           3.0, best, tripod)
+                           best, tripod)
         assert sentence in g["neighbour_heading"]
         assert g["falls_total"] == (3, "d") and g["n_cells"] == (3, "d")  # the alpha = 0 control is no candidate
         assert g["best_decoupled_locked"] == "50% (main: fixed)" and g["cot_fixed"] == (2.0, ".2f")
@@ -113,10 +113,10 @@ def test_pooled_locking_weighs_each_cell_by_its_seeds_and_the_verdicts_follow_th
 def test_neighbour_glue_names_the_cell_its_classes_and_whether_it_meets_the_share():
     grid = {(0.025, 0.01): cell([[1.0] * 6] * 10, n_good=9, bad=scattered),
             (0.02, 0.01): cell([[1.0] * 6] * 10, n_good=5, bad=scattered)}
-    g = S.neighbour_glue(grid, (0.025, 0.01), 3.0)
+    g = S.neighbour_glue(grid, (0.025, 0.01))
     assert g["nb_best_alpha"] == (0.025, "g") and g["nb_best_g"] == (0.01, "g")
     assert g["nb_best_classes"] == "9 tripod" and g["nb_meets"] == "meets"  # 0.9 >= the 80 % share
-    assert S.neighbour_glue(grid, (0.02, 0.01), 3.0)["nb_meets"] == "falls short of"
+    assert S.neighbour_glue(grid, (0.02, 0.01))["nb_meets"] == "falls short of"
 
 
 def test_a_best_cell_is_called_the_best_only_when_it_is_ahead_by_more_than_chance():

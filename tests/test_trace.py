@@ -45,6 +45,9 @@ def test_metrics_of_a_known_walk():
 def test_turning_and_floor_drag():
     m = make_trace(yaw_rate=0.5, z=0.02).metrics()
     assert m["heading_change_deg"] == pytest.approx(np.degrees(0.5 * 1.01), rel=1e-6)
+    tr = make_trace(yaw_rate=0.5)
+    assert tr.turn_deg() == tr.heading_change_deg and tr.turn_deg(5.0) == 0.0  # after the last tick: no turn
+    assert tr.turn_deg(0.5) == pytest.approx(np.degrees(0.5 * (1.01 - 0.5)), abs=np.degrees(0.5 * 0.01))
     assert m["on_floor_fraction"] == 1.0
 
 

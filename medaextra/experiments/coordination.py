@@ -226,7 +226,7 @@ def phases_text(pattern) -> str:
     return "-" if pattern is None else " ".join(f"{v:.2f}" for v in np.asarray(pattern)[:5])
 
 
-def mechanism_row(result: SelforgResult, onset_s: float = 3.0) -> dict:
+def mechanism_row(result: SelforgResult) -> dict:
     """One cell's row of the mechanism table (measured footfalls): shares of seeds locked, on the largest
     shared pattern and in the majority class, median convergence, TCS, stance share, speed, straightness,
     cost of transport and falls."""
@@ -236,7 +236,7 @@ def mechanism_row(result: SelforgResult, onset_s: float = 3.0) -> dict:
             "class": a.majority_class or "-", "in class": a.majority_fraction,
             "convergence [cycles]": a.median_convergence_cycles,
             "TCS": median_tcs(result), "duty": mean_duty(result),
-            "speed [BL/s]": result.aggregate["mean_speed_bl_s"], "straight": result.straight_fraction(onset_s),
+            "speed [BL/s]": result.aggregate["mean_speed_bl_s"], "straight": result.straight_fraction(),
             "CoT": float(np.median(cot)) if cot else None, "falls": result.aggregate["falls"]}
 
 

@@ -172,7 +172,7 @@ def cot_glue(here: SelforgResult, open_loop: OpenLoop) -> dict:
     open-loop tripod's speed, cost and largest tilt."""
     return {"ol_speed": (open_loop.speed_bl_s, ".2f"), "ol_cot": (open_loop.cost_of_transport, ".2f"),
             "cot": (median_cot(here), ".2f"), "cot_ratio": (cot_ratio(here, open_loop), ".2f"),
-            "fall_tilt": (FALL_TILT_DEG, ".0f"), "straight": (here.straight_fraction(ONSET_S), ".0%"),
+            "fall_tilt": (FALL_TILT_DEG, ".0f"), "straight": (here.straight_fraction(), ".0%"),
             "heading": (here.mean_heading_deg(), ".0f"), "speed": (here.aggregate["mean_speed_bl_s"], ".2f"),
             "ol_tilt": (open_loop.max_tilt_deg, ".0f")}
 

@@ -49,6 +49,7 @@ SPEC: dict[str, tuple] = {
     "speed_after_bl_s": ("float", -MAX_SPEED_BL_S, MAX_SPEED_BL_S),
     "fell": ("bool", None, None),
     "heading_change_deg": ("float", -360.0 * MAX_SECONDS, 360.0 * MAX_SECONDS),  # at most a turn a second
+    "heading_rate_deg_s": ("float", 0.0, 360.0),  # |turn| per second after the onset: at most a turn a second
     "alpha_final": ("legs", 0.0, 10.0),  # the feedback strength, Cell.alpha's range
     "cost_of_transport": ("float", 0.0, math.inf),  # >= 0; unbounded as the distance goes to 0
     "distance_m": ("float", -MAX_SPEED_BL_S * BODY_LENGTH_M * MAX_SECONDS, MAX_SPEED_BL_S * BODY_LENGTH_M * MAX_SECONDS),

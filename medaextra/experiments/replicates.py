@@ -63,7 +63,7 @@ def seed_row(trace: Trace, params: ControllerParams) -> dict:
     n_cycles = max(seconds - onset, trace.dt) / cycle_s
     contact = trace["contact"]
     row = {k: v for k, v in trace.metrics().items() if k != "cost_of_transport"}
-    row["heading_rate_deg_s"] = abs(row["heading_change_deg"]) / max(seconds - onset, trace.dt)
+    row["heading_rate_deg_s"] = abs(trace.turn_deg(onset)) / max(seconds - onset, trace.dt)
     row["touchdowns_per_cycle"] = float(touchdowns(contact[after]).mean() / n_cycles)
     row["contact_fraction"] = float(contact[after].mean())
     row["agreement"] = float((contact[after] == (trace["fp"][after] > 0.5)).mean())

@@ -105,6 +105,10 @@ class SeedResult:
     stiffness_final : float or None
         The joint springs' stiffness at the end, N m/rad on the 18-kg scene (None without the stiffness
         learner, :mod:`medaextra.control.impedance`).
+    heading_rate_deg_s : float or None
+        How fast the body turned after the feedback onset: the yaw's change from the onset to the end,
+        in absolute value, over that time, deg/s (``heading_change_deg`` counts from the release, and so
+        includes the turns of the uncoordinated steps before the onset).
     undefined : list of str (keys whose value was NaN or infinite, now None)
     """
 
@@ -130,6 +134,7 @@ class SeedResult:
     commanded_duty_factor: list | None = None
     tcs: float | None = None
     stiffness_final: float | None = None
+    heading_rate_deg_s: float | None = None
     undefined: list = ()
 
     def view(self, events: Events) -> GaitView:
@@ -259,7 +264,7 @@ class SelforgResult:
     SEED_KEYS: ClassVar[tuple[str, ...]] = (
         "seed", "locked", "gait_class", "convergence_cycles", "convergence_s", "mean_phases",
         "contact_locked", "contact_gait_class", "contact_convergence_cycles", "contact_convergence_s",
-        "contact_mean_phases", "contact_steps_per_cycle", "speed_bl_s", "heading_change_deg", "fell",
+        "contact_mean_phases", "contact_steps_per_cycle", "speed_bl_s", "heading_change_deg", "heading_rate_deg_s", "fell",
         "alpha_final", "clean_share", "contact_duty_factor", "commanded_duty_factor", "tcs", "stiffness_final", "undefined",
         "recovery", "contact_recovery", "speed_before_bl_s", "speed_after_bl_s")  # the last four: perturbed runs
     """Per-seed keys of :meth:`to_json` (with ``contact_class`` added)."""
@@ -282,10 +287,11 @@ class SelforgResult:
         """Mean absolute heading change over the seeds, deg."""
         return float(np.mean([abs(s.heading_change_deg) for s in self.seeds if s.heading_change_deg is not None]))
 
-    def straight_fraction(self, onset_s: float) -> float:
-        """Share of seeds that turned by less than one degree per second after ``onset_s``."""
-        dur = self.params.seconds - onset_s
-        return float(np.mean([s.heading_change_deg is not None and abs(s.heading_change_deg) < dur for s in self.seeds]))
+    def straight_fraction(self, max_rate_deg_s: float = 1.0) -> float:
+        """Share of seeds that turned by less than ``max_rate_deg_s`` degrees per second after the feedback
+        onset (:attr:`SeedResult.heading_rate_deg_s`; a seed without it counts as not straight)."""
+        return float(np.mean([s.heading_rate_deg_s is not None and s.heading_rate_deg_s < max_rate_deg_s
+                              for s in self.seeds]))
 
     def locked_in_cluster(self, events: Events = "measured") -> float:
         """Share of all seeds that are in the largest cluster and locked on it."""
@@ -348,7 +354,7 @@ class SelforgResult:
         row["falls"] = sum(bool(s.fell) for s in self.seeds)
         return row
 
-    def row(self, onset_s: float) -> dict:
+    def row(self) -> dict:
         """The study table's row of this cell (both views, motion)."""
         out = {}
         for events in ("commanded", "measured"):
@@ -363,5 +369,5 @@ class SelforgResult:
                         f"{events}: median distance to nearest template": self.median_class_distance(events)})
         agg = self.aggregate
         out.update({"speed [BL/s]": agg["mean_speed_bl_s"], "mean |heading change| [deg]": self.mean_heading_deg(),
-                    "straight": self.straight_fraction(onset_s), "falls": agg["falls"]})
+                    "straight": self.straight_fraction(), "falls": agg["falls"]})
         return out

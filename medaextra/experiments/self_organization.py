@@ -97,12 +97,11 @@ def feet_glue(feet: dict[str, SelforgResult], clean: pd.DataFrame, rigid: str, s
             "fore_clean_gap": f"{np.median(gap):.2f} (90 % interval {lo:.2f}–{hi:.2f})", "fore_clean_verdict": verdict}
 
 
-def toward_glue(tg: SelforgResult, control: SelforgResult, p: ControllerParams, swing_s: float, gain: float,
-                onset_s: float) -> dict:
+def toward_glue(tg: SelforgResult, control: SelforgResult, p: ControllerParams, swing_s: float, gain: float) -> dict:
     """The step toward coordination: the Tegotae cell ``tg`` (neighbour gain ``gain``, a fixed ``swing_s``-s
     swing; ``p`` the preset) against its uncoupled ``control``: the commanded stance share at MI
     0.05/0.1/0.15, the neighbour weights, cluster and locked shares, speed, heading, straight share after
-    ``onset_s``, pattern, template distance, stance share, the worst leg's clean share, and whether the two
+    the feedback onset, pattern, template distance, stance share, the worst leg's clean share, and whether the two
     cluster shares differ by more than chance. (With a fixed swing the commanded stance share, 1 - swing /
     period, falls with MI by construction: glued, not claimed.)"""
     pattern = tg.cluster_mean()
@@ -115,7 +114,7 @@ def toward_glue(tg: SelforgResult, control: SelforgResult, p: ControllerParams, 
                                                         p.feedback.contralateral_weight)),
             "tg_cluster": (tg.agreement().cluster_fraction, ".0%"), "ctl_cluster": (control.agreement().cluster_fraction, ".0%"),
             "tg_locked": (tg.locked_in_cluster(), ".0%"), "tg_speed": (tg.aggregate["mean_speed_bl_s"], ".2f"),
-            "tg_heading": (tg.mean_heading_deg(), ".0f"), "tg_straight": (tg.straight_fraction(onset_s), ".0%"),
+            "tg_heading": (tg.mean_heading_deg(), ".0f"), "tg_straight": (tg.straight_fraction(), ".0%"),
             "tg_pattern": "-" if pattern is None else " ".join(f"{v:.2f}" for v in pattern),
             "tg_distance": (tg.median_class_distance(), ".2f"),
             "tg_duty": (np.mean([s.commanded_duty_factor for s in tg.seeds]), ".2f"),
@@ -125,7 +124,7 @@ def toward_glue(tg: SelforgResult, control: SelforgResult, p: ControllerParams, 
 
 
 def summary_glue(groups: dict[str, dict[str, SelforgResult]], recovery: dict[str, SelforgResult], fixed: str,
-                 onset_s: float, best_neighbour: SelforgResult, tripod: Trace) -> dict:
+                 best_neighbour: SelforgResult, tripod: Trace) -> dict:
     """What the chapter concludes over all its cells: ``groups`` (name -> cells; ``"main"`` holds the
     ``fixed`` and ``"adaptive"`` cells; names starting ``neighbour`` or ``grid`` carry a neighbour term,
     ``best_neighbour`` is the best of them) with feedback (alpha != 0) are the candidates of
@@ -134,7 +133,7 @@ def summary_glue(groups: dict[str, dict[str, SelforgResult]], recovery: dict[str
     chapter's gains; and the open-loop ``tripod`` walk's cost and speed for comparison."""
     main = groups["main"]
     candidates = {f"{g}: {k}": v for g, cells in groups.items() for k, v in cells.items() if v.params.alpha != 0}
-    em = study.emergence(candidates, onset_s)
+    em = study.emergence(candidates)
     decoupled = {k: v for k, v in candidates.items() if not k.startswith(("neighbour", "grid"))}
     dec_locked, dec_shared = study.best_by(decoupled, study.locked_on_shared), study.best_by(decoupled, study.shared_share)
     best_locked, best_shared = decoupled[dec_locked].locked_in_cluster(), decoupled[dec_shared].agreement().cluster_fraction
@@ -155,7 +154,7 @@ def summary_glue(groups: dict[str, dict[str, SelforgResult]], recovery: dict[str
             "best_straight_cell": em.straightest[0], "falls_total": (falls, "d"),
             "fixed_speed": (main[fixed].aggregate["mean_speed_bl_s"], ".2f"),
             "fixed_heading": (main[fixed].mean_heading_deg(), ".0f"),
-            "fixed_straight": (main[fixed].straight_fraction(onset_s), ".0%"),
+            "fixed_straight": (main[fixed].straight_fraction(), ".0%"),
             "emerged_verdict": "is" if em.met else "is not",
             "emerged_conclusion": "is demonstrated by the best cell" if em.met else "is not demonstrated here",
             "neighbour_heading": neighbour, "best_decoupled_locked": f"{best_locked:.0%} ({dec_locked})",
@@ -204,12 +203,12 @@ def rank_text(cells: dict, key, measure=study.locked_on_shared) -> str:
             f"{n} seeds: among the best, not the best")
 
 
-def neighbour_glue(grid: dict, key: tuple[float, float], onset_s: float) -> dict:
+def neighbour_glue(grid: dict, key: tuple[float, float]) -> dict:
     """The neighbour term's grid (``(alpha, g)`` -> result) and its best cell ``key``: how far ahead it is
     (:func:`rank_text`), its cluster and locked shares, pattern, speed, convergence, classes, heading, and
     whether it meets the emergence share."""
     best = grid[key]
-    agr, row = best.agreement(), best.row(onset_s)
+    agr, row = best.agreement(), best.row()
     classes = [s.measured.gait_class for s in best.seeds if s.seed in agr.cluster_seeds]
     return {"nb_best_alpha": (key[0], "g"), "nb_best_g": (key[1], "g"), "nb_best_rank": rank_text(grid, key),
             "nb_best_cluster": (agr.cluster_fraction, ".0%"),

@@ -87,12 +87,11 @@ def best_by(cells: dict, *measures: Callable[[SelforgResult], float]):
     return max(cells, key=lambda k: tuple(m(cells[k]) for m in measures))
 
 
-def table(cells: dict[str, SelforgResult], columns: list[str] | None = None, extra: tuple[str, ...] = (),
-          onset_s: float = 3.0) -> pd.DataFrame:
+def table(cells: dict[str, SelforgResult], columns: list[str] | None = None, extra: tuple[str, ...] = ()) -> pd.DataFrame:
     """One row per cell (:meth:`SelforgResult.row`): the ``columns`` given, or by default each view's
     agreement (locked, cluster, majority class and its share, median convergence) and the motion,
     followed by the ``extra`` columns."""
-    rows = {name: cell.row(onset_s) for name, cell in cells.items()}
+    rows = {name: cell.row() for name, cell in cells.items()}
     if columns is None:
         columns = [f"{v}: {k}" for v in ("commanded", "measured")
                    for k in ("locked", "cluster", "majority class", "in it", "median convergence [cycles]")]
@@ -214,13 +213,13 @@ class Emergence:
         return self.measured_class[1] >= EMERGENCE_SHARE
 
 
-def emergence(cells: dict[str, SelforgResult], onset_s: float = 3.0) -> Emergence:
+def emergence(cells: dict[str, SelforgResult]) -> Emergence:
     """Judge :class:`Emergence` over ``cells`` (the control and perturbed cells left out by the caller)."""
     locked = best(cells, lambda c: c.agreement("measured").fraction_locked)
     convs = {k: c.agreement("measured").median_convergence_cycles for k, c in cells.items()}
     convs = {k: v for k, v in convs.items() if v is not None}
     fastest = min(convs, key=convs.get) if convs else None
-    straight = {k: c.straight_fraction(onset_s) for k, c in cells.items()}
+    straight = {k: c.straight_fraction() for k, c in cells.items()}
     top = max(straight, key=straight.get)
     return Emergence(
         measured_class=best(cells, lambda c: c.agreement("measured").majority_fraction),

@@ -95,8 +95,7 @@ def median_cycles(result: SelforgResult, key: str) -> float | None:
 
 
 def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio: float | None,
-                model_distance: float | None, operating_mi: float = 0.1, onset_s: float = 3.0,
-                adapted: dict | None = None) -> pd.DataFrame:
+                model_distance: float | None, operating_mi: float = 0.1, adapted: dict | None = None) -> pd.DataFrame:
     """Every target of the study, measured: rows of :func:`medaextra.experiments.emergence.target`.
 
     Parameters
@@ -143,7 +142,7 @@ def target_rows(sweep: dict, control: SelforgResult, perturbed: dict, cot_ratio:
                larger_is_better=False),
         target("other grounds: worst share keeping the pattern",
                min(keeps_pattern(r, pattern) for r in robust.values()) if robust else None, ROBUST_SHARE),
-        target("straight (< 1°/s): share of seeds", here.straight_fraction(onset_s), STRAIGHT_SHARE),
+        target("straight (< 1°/s): share of seeds", here.straight_fraction(), STRAIGHT_SHARE),
         target("speed [BL/s]", here.aggregate["mean_speed_bl_s"], SPEED_BL_S),
         target("cost of transport / open-loop tripod", cot_ratio, COT_RATIO, larger_is_better=False),
         target("falls (winner's cells)", float(sum(r.aggregate["falls"] for r in (here, slow, fast, *robust.values()))),

@@ -205,8 +205,14 @@ class Trace:
 
     @property
     def heading_change_deg(self) -> float:
+        """Change of the body's yaw from the rollout's start to its last tick, deg (:meth:`turn_deg`)."""
+        return self.turn_deg()
+
+    def turn_deg(self, after_s: float = -np.inf) -> float:
+        """Change of the body's yaw (unwrapped) from time ``after_s`` to the last tick, deg: from the last
+        tick at or before ``after_s``, or from the rollout's start when ``after_s`` precedes the first tick."""
         yaw = np.unwrap(np.concatenate([[self.start.rpy[2]], self._need("rpy")[:, 2]]))
-        return float(np.degrees(yaw[-1] - yaw[0]))
+        return float(np.degrees(yaw[-1] - yaw[int(np.searchsorted(self.t, after_s, side="right"))]))
 
     def path_speed_m_s(self, t0: float = -np.inf, t1: float = np.inf) -> float:
         """Net displacement over time between the first and the last tick in ``[t0, t1)``, m/s
