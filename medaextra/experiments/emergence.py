@@ -28,7 +28,6 @@ from medaextra.validation import check_in_range, invalid
 from medaextra.workers import run_parallel
 
 SECONDS: float = 20.0  # chapter 10: simulated time per seed (17 s, about 38 cycles at MI 0.1, after the onset)
-ONSET_S: float = 3.0  # feedback starts (ControllerParams.learning_start_s)
 SCAN_ALPHAS: tuple[float, ...] = (0.015, 0.03, 0.06)  # own-load gain: half, once and twice chapter 9's alpha
 SCAN_RATIOS: tuple[float, ...] = (0.0, 1.0 / 3.0, 1.0)  # neighbour gain over own-load gain, g / alpha
 CLASS_MIS: tuple[float, ...] = (0.05, 0.1, 0.15)  # stance share 0.71, 0.56, 0.44 with the 0.2-s swing

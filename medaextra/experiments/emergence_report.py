@@ -17,7 +17,6 @@ from medaextra.analysis.stats import shares_separated, wilson_interval
 from medaextra.control.learning import BudgetParams
 from medaextra.experiments.emergence import (
     CLASS_MIS,
-    ONSET_S,
     SCAN_ALPHAS,
     TARGET_CLASS_SHARE,
     TARGET_ROBUST_SHARE,
