@@ -48,6 +48,11 @@ def test_turning_and_floor_drag():
     tr = make_trace(yaw_rate=0.5)
     assert tr.turn_deg() == tr.heading_change_deg and tr.turn_deg(5.0) == 0.0  # after the last tick: no turn
     assert tr.turn_deg(0.5) == pytest.approx(np.degrees(0.5 * (1.01 - 0.5)), abs=np.degrees(0.5 * 0.01))
+    assert tr.heading_rate_deg_s(0.5) == pytest.approx(np.degrees(0.5), rel=0.03)  # the ramp's rate
+    assert tr.heading_rate_deg_s(5.0) is None  # no tick after 5 s
+    tumbling = make_trace(yaw_rate=0.5)
+    tumbling.rpy[-1, 0] = np.radians(90.0)  # rolled over at the end: fell
+    assert tumbling.fell and tumbling.heading_rate_deg_s(0.5) is None
     assert m["on_floor_fraction"] == 1.0
 
 

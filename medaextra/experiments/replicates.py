@@ -47,7 +47,7 @@ def seed_row(trace: Trace, params: ControllerParams) -> dict:
 
     Keys: the trace's :meth:`~medaextra.sim.trace.Trace.metrics` (``distance_m``, ``speed_bl_s``,
     ``heading_change_deg``, ``fell``, ...), ``heading_rate_deg_s`` (|heading change| per second after
-    the onset), ``touchdowns_per_cycle`` (measured contact's touch-downs per leg and CPG cycle),
+    the onset, NaN when the walk fell), ``touchdowns_per_cycle`` (measured contact's touch-downs per leg and CPG cycle),
     ``contact_fraction``, ``agreement`` (share of ticks where measured contact equals the commanded
     stance, FP > 0.5), ``coherence_min`` / ``coherence_max`` (of each leg's CPG phase against RF's over
     the last third, :func:`medaextra.analysis.gait.phase_coherence`), ``period_s`` and ``jitter_s``
@@ -63,7 +63,8 @@ def seed_row(trace: Trace, params: ControllerParams) -> dict:
     n_cycles = max(seconds - onset, trace.dt) / cycle_s
     contact = trace["contact"]
     row = {k: v for k, v in trace.metrics().items() if k != "cost_of_transport"}
-    row["heading_rate_deg_s"] = abs(trace.turn_deg(onset)) / max(seconds - onset, trace.dt)
+    rate = trace.heading_rate_deg_s(onset)
+    row["heading_rate_deg_s"] = np.nan if rate is None else rate
     row["touchdowns_per_cycle"] = float(touchdowns(contact[after]).mean() / n_cycles)
     row["contact_fraction"] = float(contact[after].mean())
     row["agreement"] = float((contact[after] == (trace["fp"][after] > 0.5)).mean())

@@ -108,7 +108,7 @@ class SeedResult:
     heading_rate_deg_s : float or None
         How fast the body turned after the feedback onset: the yaw's change from the onset to the end,
         in absolute value, over that time, deg/s (``heading_change_deg`` counts from the release, and so
-        includes the turns of the uncoordinated steps before the onset).
+        includes the turns of the uncoordinated steps before the onset); None when the seed fell.
     undefined : list of str (keys whose value was NaN or infinite, now None)
     """
 
@@ -289,7 +289,7 @@ class SelforgResult:
 
     def straight_fraction(self, max_rate_deg_s: float = 1.0) -> float:
         """Share of seeds that turned by less than ``max_rate_deg_s`` degrees per second after the feedback
-        onset (:attr:`SeedResult.heading_rate_deg_s`; a seed without it counts as not straight)."""
+        onset (:attr:`SeedResult.heading_rate_deg_s`; a seed without it, one that fell, counts as not straight)."""
         return float(np.mean([s.heading_rate_deg_s is not None and s.heading_rate_deg_s < max_rate_deg_s
                               for s in self.seeds]))
 

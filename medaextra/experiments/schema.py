@@ -79,7 +79,7 @@ SELFORG_SEED_SCHEMA: tuple[tuple[str, str, str], ...] = (
     ("contact_steps_per_cycle", "count, list of 6", "measured footfalls: steps per commanded cycle, per leg"),
     ("speed_bl_s", "BL/s", "forward speed"),
     ("heading_change_deg", "deg", "change of the body's yaw"),
-    ("heading_rate_deg_s", "deg/s", "absolute change of the body's yaw from the feedback onset to the end, per second"),
+    ("heading_rate_deg_s", "deg/s", "absolute change of the body's yaw from the feedback onset to the end, per second; null when the seed fell"),
     ("fell", "bool", "the seed fell"),
     ("alpha_final", "1, list of 6", "feedback strength alpha per leg at the end"),
     ("clean_share", "1, list of 6", "per leg, share of cycles with exactly one measured swing"),

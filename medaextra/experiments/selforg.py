@@ -230,7 +230,7 @@ def run_seed(params: Cell, seed: int) -> SeedResult:
            "tcs": _median_or_none(tripod_coordination(steps, rec.t, after_s=onset)),
            **{f"contact_{k}": v for k, v in measured.summary().items()},
            "speed_bl_s": m["speed_bl_s"], "fell": m["fell"], "heading_change_deg": m["heading_change_deg"],
-           "heading_rate_deg_s": abs(rec.turn_deg(onset)) / max(float(rec.t[-1]) - onset, rec.dt),
+           "heading_rate_deg_s": rec.heading_rate_deg_s(onset),
            "phases": commanded.phases, "cycle_starts": commanded.starts, "contact_phases": measured.phases,
            "alpha_final": m["alpha_final"], "stiffness_final": m["stiffness_final"],
            "cost_of_transport": m["cost_of_transport"],

@@ -214,6 +214,14 @@ class Trace:
         yaw = np.unwrap(np.concatenate([[self.start.rpy[2]], self._need("rpy")[:, 2]]))
         return float(np.degrees(yaw[-1] - yaw[int(np.searchsorted(self.t, after_s, side="right"))]))
 
+    def heading_rate_deg_s(self, after_s: float) -> float | None:
+        """How fast the body turned after time ``after_s``: ``|turn_deg(after_s)|`` over the time from
+        ``after_s`` to the last tick, deg/s. None when the robot fell (a tumbling body's yaw is no heading,
+        and a failure ends the rollout early) or no tick follows ``after_s``."""
+        if self.fell or not len(self.t) or self.t[-1] <= after_s:
+            return None
+        return abs(self.turn_deg(after_s)) / (float(self.t[-1]) - after_s)
+
     def path_speed_m_s(self, t0: float = -np.inf, t1: float = np.inf) -> float:
         """Net displacement over time between the first and the last tick in ``[t0, t1)``, m/s
         (NaN with fewer than two ticks there)."""
