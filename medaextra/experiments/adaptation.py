@@ -188,7 +188,7 @@ def path_numbers(runs: dict, over: dict) -> dict:
            "thesis_speed_interval": stats.bootstrap_interval(over[("thesis", "adaptive")]["speed_bl_s"].map(abs))}
     for name, label in (("corr", "adaptive"), ("corr_fixed", "fixed 0.1")):
         out[f"{name}_distance_seeds"] = float(over[("corrected", label)]["distance_m"].map(abs).median())
-        out[f"{name}_rate_seeds"] = float(over[("corrected", label)]["heading_rate_deg_s"].map(abs).median())
+        out[f"{name}_rate_seeds"] = float(over[("corrected", label)]["heading_rate_deg_s"].median())  # >= 0
     out["thesis_fixed_distance_seeds"] = float(over[("thesis", "fixed 0.1")]["distance_m"].map(abs).median())
     out["fixed_distance_ratio"] = out["corr_fixed_distance_seeds"] / max(out["thesis_fixed_distance_seeds"], 1e-9)
     out["farther"] = {label: stats.separated(over[("thesis", label)]["distance_m"].map(abs),
