@@ -20,7 +20,8 @@ DT = 0.01
                                           ("cruse_gain", np.nan), ("rule1_contralateral", 1),
                                           ("hold_timeout_s", 0.0), ("rule2_delay_s", 2.0), ("reset", "yes"),
                                           ("antiphase_weight", -1.0), ("antiphase_window", 0.0),
-                                          ("antiphase_window", 0.6)])
+                                          ("antiphase_window", 0.6), ("antiphase_max_duty", 0.0),
+                                          ("antiphase_max_duty", 1.5)])
 def test_bad_parameters_name_the_field(field, value):
     with pytest.raises(ValueError, match=f"CoordinationParams.{field}"):
         K.CoordinationParams(**{field: value})
@@ -108,6 +109,23 @@ def test_half_cycle_target_excites_a_leg_whose_partner_nears_half_a_cycle_past_l
     psi = np.random.default_rng(3).uniform(0, 1, (50, 6))
     np.testing.assert_array_equal(K.cruse_rates(psi, DUTY, PERIOD, off)[0],
                                   K.cruse_rates(psi, DUTY, PERIOD, replace(off, antiphase_window=0.3))[0])
+
+
+def test_half_cycle_target_acts_only_on_legs_whose_stance_share_is_below_its_bound():
+    p = K.CoordinationParams(rule="cruse", antiphase_weight=0.5)
+    psi = np.random.default_rng(4).uniform(0, 1, (200, 6))
+    without = K.cruse_rates(psi, DUTY, PERIOD, replace(p, antiphase_weight=0.0))[0]
+    always = K.cruse_rates(psi, DUTY, PERIOD, p)[0]
+    assert np.any(always != without)  # the target moves some legs at these phases
+    # a bound at or below the legs' stance share: the rules without the target, bit for bit
+    np.testing.assert_array_equal(K.cruse_rates(psi, DUTY, PERIOD, replace(p, antiphase_max_duty=DUTY.min()))[0], without)
+    # above it: the target at every stance share, bit for bit
+    np.testing.assert_array_equal(K.cruse_rates(psi, DUTY, PERIOD, replace(p, antiphase_max_duty=DUTY.max() + 0.01))[0],
+                                  always)
+    mixed = np.array([0.5, 0.5, 0.5, 0.7, 0.7, 0.7])  # right legs below 2/3, left legs above
+    on = K.cruse_rates(psi, mixed, PERIOD, replace(p, antiphase_max_duty=2 / 3))[0]
+    np.testing.assert_array_equal(on[:, :3], K.cruse_rates(psi, mixed, PERIOD, p)[0][:, :3])
+    np.testing.assert_array_equal(on[:, 3:], K.cruse_rates(psi, mixed, PERIOD, replace(p, antiphase_weight=0.0))[0][:, 3:])
 
 
 def test_cruse_excitation_only_speeds_late_stance():

@@ -123,7 +123,9 @@ def test_a_scheduled_field_follows_the_mi_and_only_the_scheduled_preset_has_one(
     knots = ((0.05, 100.0), (0.1, 200.0), (0.15, 400.0))
     assert [P.scheduled_value(knots, m) for m in (0.01, 0.05, 0.075, 0.1, 0.125, 0.15, 0.5)] == \
         pytest.approx([100.0, 100.0, 150.0, 200.0, 300.0, 400.0, 400.0])
-    assert P.preset("scheduled") == P.preset("coordinated")  # the same controller, another body
+    # the winner's controller with the partners' half-cycle target, on another body
+    assert P.preset("scheduled") == P.with_overrides(P.preset("coordinated"), P.PARTNER_TARGET)
+    assert P.preset("scheduled").coordination.antiphase_max_duty == pytest.approx(2 / 3)
     field, schedule = P.REGISTRY["scheduled"].sim_schedule[0]
     assert field == "actuation.spring_nm_per_rad" and schedule == P.SPRING_SCHEDULE
     for mi, spring in P.SPRING_SCHEDULE:

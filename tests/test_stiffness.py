@@ -9,6 +9,7 @@ import pytest
 
 from medaextra.analysis.gait import TEMPLATES
 from medaextra.control.impedance import ImpedanceParams
+from medaextra.control.presets import PARTNER_TARGET, with_overrides
 from medaextra.experiments import slow_end as E
 from medaextra.experiments import stiffness as K
 from medaextra.experiments.coordination import mechanism_cell
@@ -35,13 +36,15 @@ def test_the_spring_is_each_knot_s_at_its_mi_linear_between_and_constant_beyond(
 def test_the_book_s_schedule_is_soft_at_the_slow_end_and_stiffer_than_the_body_at_the_fast_end():
     assert K.scheduled_spring(E.SLOW_MI) == E.SOFT_SPRING_NM_PER_RAD
     assert K.scheduled_spring(K.SPRING_SCHEDULE[-1][0]) > Actuation().spring_nm_per_rad
-    # at the slow MI the scheduled cell is the slow end's softer cell, so a sweep reuses its seeds
-    assert K.scheduled_cell(E.SLOW_MI, 20.0) == E.slow_cells(20.0)[E.SOFT]
+    # at the slow MI the scheduled springs alone are the slow end's softer cell
+    assert K.scheduled_cell(E.SLOW_MI, 20.0, partners=False) == E.slow_cells(20.0)[E.SOFT]
 
 
-def test_a_scheduled_cell_is_the_winner_with_only_its_joint_spring_changed():
+def test_a_scheduled_cell_is_the_winner_with_its_joint_spring_and_the_partners_target():
     cell, winner = K.scheduled_cell(0.1, 15.0), mechanism_cell("Cruse's rules", mi=0.1, seconds=15.0)
-    assert cell.controller_params() == winner.controller_params() and cell.seconds == 15.0
+    assert cell.controller_params() == with_overrides(winner.controller_params(), PARTNER_TARGET) and cell.seconds == 15.0
+    assert cell.controller_params().coordination.antiphase_weight > 0 == winner.controller_params().coordination.antiphase_weight
+    assert K.scheduled_cell(0.1, 15.0, partners=False).controller_params() == winner.controller_params()
     sim, body = cell.sim_params(), winner.sim_params()
     assert sim.actuation.spring_nm_per_rad == K.scheduled_spring(0.1) != body.actuation.spring_nm_per_rad
     assert replace(sim, actuation=body.actuation) == body
@@ -184,3 +187,29 @@ def test_the_adapted_numbers_read_the_learnt_springs_and_the_worst_class_share(s
     assert table.loc["0.1", "scheduled spring"] == K.scheduled_spring(0.1)
     none = {0.1: SelforgResult(sweep[0.1].params, sweep[0.1].seeds)}  # no seed learnt a spring
     assert pd.isna(K.adapted_table(none).loc["0.1", "learnt spring [N m/rad]"])
+
+
+def _turning(mi, rates, partners=True):
+    """A scheduled result (or, without ``partners``, the springs alone) whose seeds, all tripods, turn at ``rates``."""
+    seeds = [replace(_seed(i + 1, TRIPOD, TRIPOD), heading_rate_deg_s=r) for i, r in enumerate(rates)]
+    return SelforgResult(K.scheduled_cell(mi, 8.0, partners=partners), seeds)
+
+
+def test_partner_numbers_read_the_rates_with_and_without_the_target_and_where_it_is_off():
+    straight, turning = [0.1, 0.2, 0.15, 0.12, 0.3, 0.18], [0.9, 1.4, 1.2, 0.7, 1.6, 1.1]
+    sweep = {mi: _turning(mi, straight) for mi in (0.04, 0.05, 0.065, 0.08, 0.1, 0.13)}
+    twin = _turning(0.04, straight, partners=False)
+    n = K.partner_numbers(sweep, _turning(0.1, turning, partners=False), 0.1, twin)
+    # the networks' stance shares: 0.75, 0.725 and 0.675 at the three slowest MIs, at or above 2/3
+    assert n["off_at"] == [0.04, 0.05, 0.065] and n["weight"] == 0.5 and n["bound"] == pytest.approx(2 / 3)
+    assert n["slow_same"] and n["separated"]
+    assert n["median"] == (pytest.approx(np.median(straight)), pytest.approx(np.median(turning)))
+    assert n["straight"] == (1.0, pytest.approx(2 / 6)) and n["tripod"] == (1.0, 1.0)
+    other = _turning(0.04, [0.1, 0.2, 0.15, 0.12, 0.3, 0.19], partners=False)  # one seed turned otherwise
+    assert not K.partner_numbers(sweep, _turning(0.1, turning, partners=False), 0.1, other)["slow_same"]
+    spread = K.partner_numbers(sweep, _turning(0.1, [0.1, 1.4, 0.12, 0.7, 0.2, 1.1], partners=False), 0.1, twin)
+    assert not spread["separated"]  # the rates without overlap those with: not by more than the spread
+    glue = K.partner_glue(n, 0.1)
+    assert glue["pt_off"] == ("0.04, 0.05 and 0.065", None) and glue["pt_verdict"][0].startswith("lower by more")
+    fell = replace(sweep[0.1], seeds=[replace(s, heading_rate_deg_s=None) for s in sweep[0.1].seeds[:2]] + sweep[0.1].seeds[2:])
+    assert len(K.heading_rates(fell)) == 4  # a seed that fell has no rate and is left out

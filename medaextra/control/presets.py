@@ -36,6 +36,12 @@ SOFT_FEET: tuple = (("foot_stiffness_n_m", SOFT_FOOT_STIFFNESS_N_M), ("foot_damp
 COMPLIANT_JOINTS: tuple = (("actuation.mode", "spring"),)
 """SimParams change for spring + damper joints (chapter 9)."""
 
+PARTNER_TARGET: tuple = (("coordination.antiphase_weight", 0.5), ("coordination.antiphase_max_duty", 2.0 / 3.0))
+"""ControllerParams changes of the ``scheduled`` preset on top of its base: Cruse's rules with the partners'
+half-cycle target, where the stance share allows no tetrapod (under 2/3). The weight is the book's choice (chapter
+12: at MI 0.1 on the scheduled springs, 0.5 and 1 brought every one of 12 seeds under 1 deg/s; at MI 0.13 weight 1
+left 10 of 12 seeds unlocked)."""
+
 SPRING_SCHEDULE: tuple[tuple[float, float], ...] = ((0.065, 80.0), (0.1, 145.0), (0.13, 320.0))
 """(MI, joint spring in N m/rad) knots of the ``scheduled`` preset, the book's choice (chapter 12; the scans it
 comes from: :mod:`medaextra.experiments.stiffness`): soft up to the first knot, stiffer with every step of MI
@@ -98,9 +104,11 @@ REGISTRY: dict[str, Preset] = {
         ("coordination.rule", "cruse"),
     ), sim=SOFT_FEET, about="chapter 12's winner: Cruse's rules 1-3 on the step phase and the touch-down gate, no "
                             "load into the CPGs, on chapter 10's body (its control: emergent at alpha 0)"),
-    "scheduled": Preset("coordinated", sim_schedule=(("actuation.spring_nm_per_rad", SPRING_SCHEDULE),),
+    "scheduled": Preset("coordinated", controller=PARTNER_TARGET,
+                        sim_schedule=(("actuation.spring_nm_per_rad", SPRING_SCHEDULE),),
                         about="chapter 12's winner on joint springs that stiffen with speed (SPRING_SCHEDULE: "
-                              "80 N m/rad up to MI 0.065, 145 at 0.1, 320 at 0.13)"),
+                              "80 N m/rad up to MI 0.065, 145 at 0.1, 320 at 0.13), its partners held half a cycle "
+                              "apart where the stance share is under 2/3 (PARTNER_TARGET)"),
     "adapted": Preset("coordinated", controller=(("impedance.rule", "stance"),),
                       about="chapter 12's winner on joint springs that learn their stiffness, one setting for every "
                             "MI: softer while feet lose their load in commanded stance (medaextra.control.impedance)"),

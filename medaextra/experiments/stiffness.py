@@ -5,10 +5,12 @@ At the slow end the winner forms a tetrapod only on soft joints
 (:data:`medaextra.experiments.slow_end.SOFT_SPRING_NM_PER_RAD`), while its tripod at the operating MI holds
 on stiff ones. :data:`SPRING_SCHEDULE` joins the two: a spring per MI, interpolated linearly between knots
 (:func:`scheduled_spring`). Its cells (:func:`scheduled_cell`) are the winner's mechanism cells with that
-one :class:`~medaextra.sim.physics.SimParams` change, so each MI of a sweep reruns from the command line as
-``medaextra selforg --mechanism "Cruse's rules" --mi MI --sim-set actuation.spring_nm_per_rad=K``; the
-preset ``scheduled`` (:data:`medaextra.control.presets.REGISTRY`) is the same body, its cell at any MI
-resolving to the same parameters (``medaextra selforg --preset scheduled --mi MI``).
+one :class:`~medaextra.sim.physics.SimParams` change and the partners' half-cycle target where the stance share
+is under 2/3 (:data:`~medaextra.control.presets.PARTNER_TARGET`: the locked tripods of the springs alone turn
+steadily, one way or the other); the preset ``scheduled`` (:data:`medaextra.control.presets.REGISTRY`) is the
+same body, its cell at any MI resolving to the same parameters (``medaextra selforg --preset scheduled --mi
+MI``); without the target, each MI reruns as ``medaextra selforg --mechanism "Cruse's rules" --mi MI --sim-set
+actuation.spring_nm_per_rad=K``.
 
 The knots (:data:`~medaextra.control.presets.SPRING_SCHEDULE`, MI and N m/rad) are the book's choice from
 scans of Cruse's rules on 20 seeds x 20 s, the share of seeds in the class named (``medaextra selforg
@@ -27,10 +29,12 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import numpy as np
 import pandas as pd
 
-from medaextra.analysis.stats import shares_separated
-from medaextra.control.presets import SPRING_SCHEDULE, scheduled_value
+from medaextra.analysis.stats import separated, shares_separated
+from medaextra.control.controller import build_model
+from medaextra.control.presets import PARTNER_TARGET, SPRING_SCHEDULE, scheduled_value
 from medaextra.experiments.coordination import mechanism_row, winner_cells
 from medaextra.experiments.emergence import open_loop_tripod
 from medaextra.experiments.selforg import Cell
@@ -50,10 +54,14 @@ def scheduled_spring(mi: float, schedule: tuple[tuple[float, float], ...] = SPRI
     return spring
 
 
-def scheduled_cell(mi: float, seconds: float, schedule: tuple[tuple[float, float], ...] = SPRING_SCHEDULE) -> Cell:
+def scheduled_cell(mi: float, seconds: float, schedule: tuple[tuple[float, float], ...] = SPRING_SCHEDULE,
+                   partners: bool = True) -> Cell:
     """The winner (the mechanism "Cruse's rules") at MI ``mi`` on walks of ``seconds``, its joint spring
-    :func:`scheduled_spring` of ``mi``."""
-    return on_springs(mi, seconds, scheduled_spring(mi, schedule))
+    :func:`scheduled_spring` of ``mi`` and, with ``partners``, the partners' half-cycle target
+    (:data:`~medaextra.control.presets.PARTNER_TARGET`): the cell of the preset ``scheduled``. Without it,
+    the winner on the scheduled springs alone."""
+    cell = on_springs(mi, seconds, scheduled_spring(mi, schedule))
+    return replace(cell, overrides=cell.overrides + PARTNER_TARGET) if partners else cell
 
 
 def scheduled_control(mi: float, seconds: float, schedule: tuple[tuple[float, float], ...] = SPRING_SCHEDULE) -> Cell:
@@ -220,3 +228,69 @@ def _versus(share: float, other: float, n_seeds: int) -> str:
     word, apart = ("fewer", shares_separated(share, n_seeds, other, n_seeds)) if share < other else \
         ("more", shares_separated(other, n_seeds, share, n_seeds))
     return f"{word}, {'by more than chance' if apart else 'though not by more than chance'}"
+
+
+def heading_rates(result) -> np.ndarray:
+    """The seeds' heading rates after the feedback onset, deg/s (:attr:`~medaextra.experiments.results.SeedResult.heading_rate_deg_s`;
+    a seed that fell has none and is left out)."""
+    return np.array([s.heading_rate_deg_s for s in result.seeds if s.heading_rate_deg_s is not None], float)
+
+
+def same_walks(a, b) -> bool:
+    """Whether two results' seeds walked alike: the same seeds, speeds, heading rates and measured lift-off
+    phases, bit for bit (two cells whose parameters differ only where they act alike)."""
+    def walks(r):
+        return [(s.seed, s.speed_bl_s, s.heading_rate_deg_s, s.measured.mean_phases) for s in r.seeds]
+    return walks(a) == walks(b)
+
+
+def partner_numbers(sweep: dict, without, operating_mi: float, slow_twin) -> dict:
+    """What chapter 12 claims of the partners' half-cycle target (:data:`~medaextra.control.presets.PARTNER_TARGET`)
+    on the scheduled springs.
+
+    Parameters
+    ----------
+    sweep : MI -> result of the preset ``scheduled`` (in MI order)
+    without : the result of :func:`scheduled_cell` at ``operating_mi`` with ``partners=False``, on the same seeds
+    slow_twin : the result of the springs alone at the sweep's slowest MI (the slow end's softer cell), same seeds
+
+    Returns
+    -------
+    dict
+        ``weight``, ``bound`` (the target's weight and stance-share bound); ``off_at``, the MIs of ``sweep``
+        whose legs' stance share (the network's) is at or above the bound, where the target acts on no leg;
+        ``slow_same``: the slowest MI's walks are those of ``slow_twin`` (:func:`same_walks`); at
+        ``operating_mi`` with and without the target: ``median`` heading rate (deg/s), ``straight`` share
+        (under 1 deg/s) and ``tripod`` share, each a pair (with, without); ``separated``: the rates with the
+        target lie below those without by more than the seed-to-seed spread
+        (:func:`~medaextra.analysis.stats.separated`, medians).
+    """
+    mis = sorted(sweep)
+    coordination = sweep[mis[0]].params.controller_params().coordination
+    duty = {mi: float(build_model(sweep[mi].params.controller_params()).duty.min()) for mi in mis}
+    here = sweep[operating_mi]
+    rates = (heading_rates(here), heading_rates(without))
+    return {"weight": coordination.antiphase_weight, "bound": coordination.antiphase_max_duty,
+            "off_at": [mi for mi in mis if duty[mi] >= coordination.antiphase_max_duty],
+            "slow_same": same_walks(sweep[mis[0]], slow_twin),
+            "median": tuple(float(np.median(r)) if len(r) else None for r in rates),
+            "straight": (here.straight_fraction(), without.straight_fraction()),
+            "tripod": (class_fraction(here, "tripod"), class_fraction(without, "tripod")),
+            "separated": separated(rates[0], rates[1])}
+
+
+def partner_glue(numbers: dict, operating_mi: float) -> dict:
+    """:func:`partner_numbers` as chapter 12's text names them, for :func:`medaextra.notebook.glue_all`."""
+    n = numbers
+    return {"pt_weight": (n["weight"], "g"), "pt_bound": (n["bound"], ".2f"), "pt_mi": (operating_mi, "g"),
+            "pt_off": (_listed([f"{mi:g}" for mi in n["off_at"]]), None),
+            "pt_rate": (n["median"][0], ".2f"), "pt_rate_alone": (n["median"][1], ".2f"),
+            "pt_straight": (n["straight"][0], ".2f"), "pt_straight_alone": (n["straight"][1], ".2f"),
+            "pt_tripod": (n["tripod"][0], ".2f"), "pt_tripod_alone": (n["tripod"][1], ".2f"),
+            "pt_verdict": ("lower by more than the seed-to-seed spread" if n["separated"] else
+                           "not lower by more than the seed-to-seed spread", None)}
+
+
+def _listed(words: list[str]) -> str:
+    """"a", "a and b", "a, b and c"; "none" for no words."""
+    return "none" if not words else words[0] if len(words) == 1 else ", ".join(words[:-1]) + " and " + words[-1]
