@@ -39,6 +39,15 @@ def test_kernel_is_python3(path):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_every_cell_has_its_own_id(path):
+    """nbformat 4.5 gives each cell an id (a cell without one is a validation warning now, an error in later
+    nbformat versions); a cell added by a script must get one too."""
+    ids = [cell.get("id") for cell in load(path)["cells"]]
+    assert None not in ids, f"{path.name}: cells {[i for i, v in enumerate(ids) if v is None]} have no id"
+    assert len(set(ids)) == len(ids), f"{path.name}: cell ids repeat"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
 def test_only_reference_cells_keep_outputs(path):
     for i, cell in enumerate(load(path)["cells"]):
         if cell["cell_type"] != "code":
