@@ -38,9 +38,9 @@ COMPLIANT_JOINTS: tuple = (("actuation.mode", "spring"),)
 
 PARTNER_TARGET: tuple = (("coordination.antiphase_weight", 0.5), ("coordination.antiphase_max_duty", 2.0 / 3.0))
 """ControllerParams changes of the ``scheduled`` preset on top of its base: Cruse's rules with the partners'
-half-cycle target, where the stance share allows no tetrapod (under 2/3). The weight is the book's choice (chapter
-12: at MI 0.1 on the scheduled springs, 0.5 and 1 brought every one of 12 seeds under 1 deg/s; at MI 0.13 weight 1
-left 10 of 12 seeds unlocked)."""
+half-cycle target, where the stance share allows no tetrapod (under 2/3). The weight is the book's choice, from
+trial runs for chapter 12 outside its build (12 seeds x 20 s on the scheduled springs: at MI 0.1 weights 0.5 and 1
+both brought every seed under 1 deg/s; at MI 0.13 weight 1 left 10 of the 12 unlocked)."""
 
 SPRING_SCHEDULE: tuple[tuple[float, float], ...] = ((0.065, 80.0), (0.1, 145.0), (0.13, 320.0))
 """(MI, joint spring in N m/rad) knots of the ``scheduled`` preset, the book's choice (chapter 12; the scans it

@@ -6,8 +6,8 @@ At the slow end the winner forms a tetrapod only on soft joints
 on stiff ones. :data:`SPRING_SCHEDULE` joins the two: a spring per MI, interpolated linearly between knots
 (:func:`scheduled_spring`). Its cells (:func:`scheduled_cell`) are the winner's mechanism cells with that
 one :class:`~medaextra.sim.physics.SimParams` change and the partners' half-cycle target where the stance share
-is under 2/3 (:data:`~medaextra.control.presets.PARTNER_TARGET`: the locked tripods of the springs alone turn
-steadily, one way or the other); the preset ``scheduled`` (:data:`medaextra.control.presets.REGISTRY`) is the
+is under 2/3 (:data:`~medaextra.control.presets.PARTNER_TARGET`: on the springs alone the locked tripods turn
+more, :func:`partner_numbers`); the preset ``scheduled`` (:data:`medaextra.control.presets.REGISTRY`) is the
 same body, its cell at any MI resolving to the same parameters (``medaextra selforg --preset scheduled --mi
 MI``); without the target, each MI reruns as ``medaextra selforg --mechanism "Cruse's rules" --mi MI --sim-set
 actuation.spring_nm_per_rad=K``.
