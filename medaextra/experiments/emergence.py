@@ -299,6 +299,11 @@ def antiphase_errors(pattern: np.ndarray | None) -> list[float] | None:
     return None if pattern is None else [abs(np.mod(pattern[i] - pattern[j], 1.0) - 0.5) for i, j in ANTIPHASE_PAIRS]
 
 
+def listed(items: list[str], empty: str = "none") -> str:
+    """Words for the prose: "a", "a and b", "a, b and c"; ``empty`` for no items."""
+    return empty if not items else items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
 def antiphase_text(pattern: np.ndarray | None, tolerance: float = CLASS_DISTANCE_MAX) -> str:
     """Which pairs of :data:`ANTIPHASE_PAIRS` a shared ``pattern`` keeps within ``tolerance`` (cycles) of
     antiphase and which it does not (with their distance), as a sentence for the prose."""
@@ -309,10 +314,6 @@ def antiphase_text(pattern: np.ndarray | None, tolerance: float = CLASS_DISTANCE
     near = [n for n, e in zip(names, errors) if e <= tolerance]
     far = [f"{n} ({e:.3f} cycle)" if round(e, 2) <= tolerance else f"{n} ({e:.2f} cycle)"  # just over: 3 digits
            for n, e in zip(names, errors) if e > tolerance]
-
-    def listed(items):
-        return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
-
     parts = ([f"{listed(near)} {'is' if len(near) == 1 else 'are'} within {tolerance:g} cycle of antiphase"]
              if near else []) + ([f"{listed(far)} {'is' if len(far) == 1 else 'are'} not"] if far else [])
     return "; ".join(parts) if near else f"no pair is within {tolerance:g} cycle of antiphase: " + listed(far)

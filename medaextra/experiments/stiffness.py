@@ -33,10 +33,10 @@ import numpy as np
 import pandas as pd
 
 from medaextra.analysis.stats import separated, shares_separated
-from medaextra.control.controller import build_model
+from medaextra.control.networks import network_for
 from medaextra.control.presets import PARTNER_TARGET, SPRING_SCHEDULE, scheduled_value
 from medaextra.experiments.coordination import mechanism_row, winner_cells
-from medaextra.experiments.emergence import open_loop_tripod
+from medaextra.experiments.emergence import listed, open_loop_tripod
 from medaextra.experiments.selforg import Cell
 from medaextra.experiments.slow_end import on_springs
 from medaextra.experiments.targets import SPEED_CLASS_SHARE, class_fraction, mean_duty, ratio
@@ -267,7 +267,7 @@ def partner_numbers(sweep: dict, without, operating_mi: float, slow_twin) -> dic
     """
     mis = sorted(sweep)
     coordination = sweep[mis[0]].params.controller_params().coordination
-    duty = {mi: float(build_model(sweep[mi].params.controller_params()).duty.min()) for mi in mis}
+    duty = {mi: float(network_for(sweep[mi].params.controller_params()).duty_factor.min()) for mi in mis}
     here = sweep[operating_mi]
     rates = (heading_rates(here), heading_rates(without))
     return {"weight": coordination.antiphase_weight, "bound": coordination.antiphase_max_duty,
@@ -283,14 +283,9 @@ def partner_glue(numbers: dict, operating_mi: float) -> dict:
     """:func:`partner_numbers` as chapter 12's text names them, for :func:`medaextra.notebook.glue_all`."""
     n = numbers
     return {"pt_weight": (n["weight"], "g"), "pt_bound": (n["bound"], ".2f"), "pt_mi": (operating_mi, "g"),
-            "pt_off": (_listed([f"{mi:g}" for mi in n["off_at"]]), None),
+            "pt_off": (listed([f"{mi:g}" for mi in n["off_at"]]), None),
             "pt_rate": (n["median"][0], ".2f"), "pt_rate_alone": (n["median"][1], ".2f"),
             "pt_straight": (n["straight"][0], ".2f"), "pt_straight_alone": (n["straight"][1], ".2f"),
             "pt_tripod": (n["tripod"][0], ".2f"), "pt_tripod_alone": (n["tripod"][1], ".2f"),
             "pt_verdict": ("lower by more than the seed-to-seed spread" if n["separated"] else
                            "not lower by more than the seed-to-seed spread", None)}
-
-
-def _listed(words: list[str]) -> str:
-    """"a", "a and b", "a, b and c"; "none" for no words."""
-    return "none" if not words else words[0] if len(words) == 1 else ", ".join(words[:-1]) + " and " + words[-1]
