@@ -240,3 +240,33 @@ def test_the_springs_stiffness_can_change_between_ticks():
     with Simulator(SimParams(mode="free")) as sim:
         with pytest.raises(ValueError, match=r"Simulator\.stiffness = 100.0 is invalid: must be None"):
             sim.step(stiffness=100.0)
+
+
+def test_spring_torques_are_numpys_clip_of_the_spring_law():
+    from medaextra.sim.physics import Actuation
+
+    sent = []
+    with Simulator(SimParams(mode="free", actuation=Actuation(mode="spring"))) as sim:
+        pb = sim.pybullet
+
+        class _Recorder:  # what the simulator hands to pybullet, passed on unchanged
+            def __getattr__(self, name):
+                return getattr(pb, name)
+
+            def setJointMotorControlArray(self, *args, **kwargs):
+                if kwargs.get("forces") is not None and args[2] == pb.TORQUE_CONTROL:
+                    sent.append(list(kwargs["forces"]))
+                return pb.setJointMotorControlArray(*args, **kwargs)
+
+        sim._pb = _Recorder()
+        q = [s[0] for s in pb.getJointStates(sim.robot, sim._joint_list, physicsClientId=sim.client)]
+        far = sim.pose.ravel().copy()
+        far[:6] += np.array([2.0, -2.0, 1e-3, -1e-3, 0.0, np.nan])  # saturated both ways, small, none, NaN
+        sim.targets = far.reshape(6, 3)
+        sim._q_read = q
+        sim._apply_spring()
+    k, m = sim._spring, sim._tau_max
+    expected = np.clip(k * (far - np.array(q)), -m, m)
+    got = np.array(sent[-1])
+    assert got[0] == m and got[1] == -m and np.isnan(got[5])  # the bound both ways; a NaN stays NaN
+    np.testing.assert_array_equal(got, expected)
