@@ -48,6 +48,8 @@ $(STAMP): requirements.txt pyproject.toml
 
 venv: $(STAMP)
 
+# MEDAEXTRA_PROGRESS=1: each chapter's kernel writes a line to this log as each code cell starts and ends,
+# with its time (medaextra.progress), after MyST-NB's "Executing notebook" line that names the chapter.
 # Jupyter Book's cache keys a notebook by its own code only. What else its outputs depend on: the medaextra
 # modules it imports, with everything they import, and the lock file, shipped data, Kiel tracker files,
 # perturbation and versions. `medaextra book-cache` keeps each notebook's fingerprint of those in
@@ -58,7 +60,7 @@ venv: $(STAMP)
 # executed again and a changed _config.yml reaches every page (the others still come from the cache).
 book: venv $(MATHJAX)
 	$(PY) -m medaextra book-cache
-	MEDAEXTRA_CACHE_DIR=$(BOOK_CACHE) $(JB) build . --all --builder html -n -W --keep-going
+	MEDAEXTRA_PROGRESS=1 MEDAEXTRA_CACHE_DIR=$(BOOK_CACHE) $(JB) build . --all --builder html -n -W --keep-going
 	@echo "book: $(CURDIR)/_build/html/index.html"
 
 test: venv unit nbval book-test html-test browser-test
@@ -78,7 +80,7 @@ nbval: venv
 book-test: venv $(MATHJAX)
 	rm -rf $(TEST_BUILD)
 	$(FAST_ENV) $(PY) tests/nbshare.py seed $(NB_SHARE) $(TEST_BUILD)/_build/.jupyter_cache notebooks
-	$(FAST_ENV) $(JB) build . --builder html --path-output $(TEST_BUILD) -n -W --keep-going
+	MEDAEXTRA_PROGRESS=1 $(FAST_ENV) $(JB) build . --builder html --path-output $(TEST_BUILD) -n -W --keep-going
 
 html-test: venv
 	MEDAEXTRA_BOOK_HTML=$(TEST_BUILD)/_build/html $(PY) -m pytest -m book_html tests/test_book_html.py

@@ -19,12 +19,17 @@ import numpy as np
 import pandas as pd
 
 from medaextra.paths import repository_root
-from medaextra.settings import FAST_ENV, fast_mode
+from medaextra.progress import log_cells
+from medaextra.settings import FAST_ENV, fast_mode, progress_mode
 
 REPORTED_PACKAGES: tuple[str, ...] = (
     "medaextra", "numpy", "pandas", "matplotlib", "pybullet", "jupyter-book", "sphinx",
     "myst-nb", "nbval", "pytest", "jupyterlab", "ipykernel",
 )
+
+
+if progress_mode():  # the book build's log shows which cell each chapter is on (medaextra.progress)
+    log_cells()
 
 
 _FAILED_CLAIMS: list[str] = []

@@ -42,14 +42,28 @@ def fast_mode(environ: dict[str, str] | None = None) -> bool:
     ValueError
         For any other value, naming the variable and the value.
     """
+    return _switch(FAST_ENV, environ)
+
+
+def _switch(name: str, environ: dict[str, str] | None) -> bool:
     env = os.environ if environ is None else environ
-    raw = env.get(FAST_ENV, "")
+    raw = env.get(name, "")
     value = raw.strip().lower()
     if value in _TRUE:
         return True
     if value in _FALSE:
         return False
-    raise ValueError(f"{FAST_ENV}={raw!r} is invalid: use 1/true/yes/on or 0/false/no/off")
+    raise ValueError(f"{name}={raw!r} is invalid: use 1/true/yes/on or 0/false/no/off")
+
+
+PROGRESS_ENV = "MEDAEXTRA_PROGRESS"
+"""Environment variable that makes a chapter's kernel log each cell's start and time to the build's log
+(:mod:`medaextra.progress`; the Makefile's book builds set it)."""
+
+
+def progress_mode(environ: dict[str, str] | None = None) -> bool:
+    """Whether ``MEDAEXTRA_PROGRESS`` asks for cell progress lines (values as :func:`fast_mode`'s)."""
+    return _switch(PROGRESS_ENV, environ)
 
 
 KIEL_DIR_ENV = "MEDAEXTRA_KIEL_DIR"

@@ -2,8 +2,8 @@
 
 Layers, from the bottom: base helpers (``legs``, ``validation``, ``paths``, ``settings``, ``imports``,
 ``fingerprint``, ``cache``, ``workers``) < ``data`` < ``body`` < ``control`` | ``sim`` (peers: neither
-imports the other) < ``analysis`` < ``experiments`` < ``plots`` < ``cli``, ``commands``, ``notebook`` and
-``bookcache``. Imports inside functions count. The import graph is the package's own
+imports the other) < ``analysis`` < ``experiments`` < ``plots`` < ``cli``, ``commands``, ``notebook``,
+``progress`` and ``bookcache``. Imports inside functions count. The import graph is the package's own
 (:mod:`medaextra.imports`, which the result fingerprints use too).
 """
 
@@ -20,7 +20,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "medaextra"
 LAYERS: dict[str, int] = {
     "": 0, "legs": 0, "validation": 0, "paths": 0, "settings": 0, "imports": 0, "fingerprint": 0, "cache": 0,
     "workers": 0, "data": 1, "body": 2, "control": 3, "sim": 3, "analysis": 4, "experiments": 5, "plots": 6,
-    "cli": 7, "commands": 7, "notebook": 7, "bookcache": 7, "explore": 8, "__main__": 9,
+    "cli": 7, "commands": 7, "notebook": 7, "progress": 7, "bookcache": 7, "explore": 8, "__main__": 9,
 }
 """Layer of each top-level module or subpackage ("" is the package's own ``__init__``)."""
 PEERS: set[frozenset[str]] = {frozenset({"control", "sim"})}

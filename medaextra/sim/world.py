@@ -251,9 +251,7 @@ class Simulator:
         if q is None:
             q = [st[0] for st in pb.getJointStates(self.robot, self._joint_list, physicsClientId=self.client)]
         k, m, low = self._spring, self._tau_max, -self._tau_max
-        # 18 joints: plain floats, the same operations as numpy's clip (a NaN stays NaN), and no function
-        # call per joint (a quarter of the time of min(max(...)) in this hot loop)
-        tau = []
+        tau = []  # 18 joints, plain floats: numpy's clip's values (a NaN kept), no call per joint (hot loop)
         for target, angle in zip(self._target_list, q):
             x = k * (target - angle)
             tau.append(m if x > m else (low if x < low else x))
