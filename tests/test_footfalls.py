@@ -16,6 +16,15 @@ def test_debounce_removes_short_gaps_and_blips():
     assert d[:7].all() and not d[7:14].any()
 
 
+def test_debounce_of_one_tick_limits_keeps_every_run_as_the_run_by_run_merge_does():
+    c = np.random.default_rng(3).uniform(size=(400, 6)) < 0.5  # runs of every length from one tick on
+    kept = footfalls.debounce(c.astype(float), min_on=1, min_off=1)
+    assert kept.dtype == bool and kept is not c
+    np.testing.assert_array_equal(kept, c)
+    for i in range(6):  # the merge itself, which the short cut skips, removes nothing either
+        np.testing.assert_array_equal(footfalls._debounce_column(c[:, i].copy(), 1, 1), c[:, i])
+
+
 def test_footfalls_bridge_brief_unloading_and_ignore_scuffs():
     dt, weight = 0.01, 100.0
     c, t = footfalls.synthetic_contact((0.0, 0.5, 0.0, 0.5, 0.0, 0.5), 0.7, 0.7, 14.0, dt)

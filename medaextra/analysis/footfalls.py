@@ -33,6 +33,8 @@ def debounce(contact: np.ndarray, min_on: int = 2, min_off: int = 2) -> np.ndarr
     array, shape (m, 6), bool
     """
     c = np.asarray(contact).astype(bool).copy()
+    if min_on <= 1 and min_off <= 1:  # every run is at least one tick long: nothing to remove
+        return c
     for i in range(c.shape[1]):
         c[:, i] = _debounce_column(c[:, i], min_on, min_off)
     return c
