@@ -21,8 +21,7 @@ DT = 0.01
                                           ("hold_timeout_s", 0.0), ("rule2_delay_s", 2.0), ("reset", "yes"),
                                           ("antiphase_weight", -1.0), ("antiphase_window", 0.0),
                                           ("antiphase_window", 0.6), ("antiphase_max_duty", 0.0),
-                                          ("antiphase_max_duty", 1.5), ("antiphase_min_duty", -0.1),
-                                          ("antiphase_min_duty", 1.0)])
+                                          ("antiphase_max_duty", 1.5)])
 def test_bad_parameters_name_the_field(field, value):
     with pytest.raises(ValueError, match=f"CoordinationParams.{field}"):
         K.CoordinationParams(**{field: value})
@@ -112,13 +111,7 @@ def test_half_cycle_target_excites_a_leg_whose_partner_nears_half_a_cycle_past_l
                                   K.cruse_rates(psi, DUTY, PERIOD, replace(off, antiphase_window=0.3))[0])
 
 
-def test_half_cycle_target_bounds_must_leave_a_window():
-    with pytest.raises(ValueError, match="CoordinationParams.antiphase_min_duty = 0.7 is invalid: must be below "
-                                         "antiphase_max_duty"):
-        K.CoordinationParams(antiphase_min_duty=0.7, antiphase_max_duty=2 / 3)
-
-
-def test_half_cycle_target_acts_only_on_legs_whose_stance_share_is_within_its_bounds():
+def test_half_cycle_target_acts_only_on_legs_whose_stance_share_is_below_its_bound():
     p = K.CoordinationParams(rule="cruse", antiphase_weight=0.5)
     psi = np.random.default_rng(4).uniform(0, 1, (200, 6))
     without = K.cruse_rates(psi, DUTY, PERIOD, replace(p, antiphase_weight=0.0))[0]
@@ -133,13 +126,6 @@ def test_half_cycle_target_acts_only_on_legs_whose_stance_share_is_within_its_bo
     on = K.cruse_rates(psi, mixed, PERIOD, replace(p, antiphase_max_duty=2 / 3))[0]
     np.testing.assert_array_equal(on[:, :3], K.cruse_rates(psi, mixed, PERIOD, p)[0][:, :3])
     np.testing.assert_array_equal(on[:, 3:], K.cruse_rates(psi, mixed, PERIOD, replace(p, antiphase_weight=0.0))[0][:, 3:])
-    # a lower bound: legs under it (here the right ones, at 0.5) run the rules without the target, bit for bit
-    low = K.cruse_rates(psi, mixed, PERIOD, replace(p, antiphase_min_duty=0.6))[0]
-    np.testing.assert_array_equal(low[:, :3], K.cruse_rates(psi, mixed, PERIOD, replace(p, antiphase_weight=0.0))[0][:, :3])
-    np.testing.assert_array_equal(low[:, 3:], K.cruse_rates(psi, mixed, PERIOD, p)[0][:, 3:])
-    # the bound itself is inside: a stance share equal to it gets the target
-    np.testing.assert_array_equal(K.cruse_rates(psi, mixed, PERIOD, replace(p, antiphase_min_duty=0.5))[0],
-                                  K.cruse_rates(psi, mixed, PERIOD, p)[0])
 
 
 def test_cruse_excitation_only_speeds_late_stance():

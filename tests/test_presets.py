@@ -125,8 +125,7 @@ def test_a_scheduled_field_follows_the_mi_and_only_the_scheduled_preset_has_one(
         pytest.approx([100.0, 100.0, 150.0, 200.0, 300.0, 400.0, 400.0])
     # the winner's controller with the partners' half-cycle target, on another body
     assert P.preset("scheduled") == P.with_overrides(P.preset("coordinated"), P.PARTNER_TARGET)
-    partners = P.preset("scheduled").coordination
-    assert (partners.antiphase_min_duty, partners.antiphase_max_duty) == (0.5, pytest.approx(2 / 3))
+    assert P.preset("scheduled").coordination.antiphase_max_duty == pytest.approx(2 / 3)
     field, schedule = P.REGISTRY["scheduled"].sim_schedule[0]
     assert field == "actuation.spring_nm_per_rad" and schedule == P.SPRING_SCHEDULE
     for mi, spring in P.SPRING_SCHEDULE:

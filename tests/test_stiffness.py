@@ -200,10 +200,8 @@ def test_partner_numbers_read_the_rates_with_and_without_the_target_and_where_it
     sweep = {mi: _turning(mi, straight) for mi in (0.04, 0.05, 0.065, 0.08, 0.1, 0.13)}
     twin = _turning(0.04, straight, partners=False)
     n = K.partner_numbers(sweep, _turning(0.1, turning, partners=False), 0.1, twin)
-    # the networks' stance shares: 0.75, 0.725 and 0.675 at the three slowest MIs, at or above 2/3; 0.475 at
-    # the fastest, under 1/2
-    assert n["off_at"] == [0.04, 0.05, 0.065, 0.13] and n["weight"] == 1.0
-    assert n["bounds"] == (0.5, pytest.approx(2 / 3))
+    # the networks' stance shares: 0.75, 0.725 and 0.675 at the three slowest MIs, at or above 2/3
+    assert n["off_at"] == [0.04, 0.05, 0.065] and n["weight"] == 0.5 and n["bound"] == pytest.approx(2 / 3)
     assert n["slow_same"] and n["separated"]
     assert n["median"] == (pytest.approx(np.median(straight)), pytest.approx(np.median(turning)))
     assert n["straight"] == (1.0, pytest.approx(2 / 6)) and n["tripod"] == (1.0, 1.0)
@@ -212,6 +210,6 @@ def test_partner_numbers_read_the_rates_with_and_without_the_target_and_where_it
     spread = K.partner_numbers(sweep, _turning(0.1, [0.1, 1.4, 0.12, 0.7, 0.2, 1.1], partners=False), 0.1, twin)
     assert not spread["separated"]  # the rates without overlap those with: not by more than the spread
     glue = K.partner_glue(n, 0.1)
-    assert glue["pt_off"] == ("0.04, 0.05, 0.065 and 0.13", None) and glue["pt_verdict"][0].startswith("lower by more")
+    assert glue["pt_off"] == ("0.04, 0.05 and 0.065", None) and glue["pt_verdict"][0].startswith("lower by more")
     fell = replace(sweep[0.1], seeds=[replace(s, heading_rate_deg_s=None) for s in sweep[0.1].seeds[:2]] + sweep[0.1].seeds[2:])
     assert len(K.heading_rates(fell)) == 4  # a seed that fell has no rate and is left out

@@ -44,7 +44,7 @@ import numpy as np
 
 from medaextra.control.cpg import limit_cycle
 from medaextra.legs import ANTERIOR, CONTRALATERAL, POSTERIOR, SEGMENT_INDEX, SIDE_SIGN
-from medaextra.validation import check_bool, check_choice, check_in_range, invalid
+from medaextra.validation import check_bool, check_choice, check_in_range
 
 RULES: tuple[str, ...] = ("none", "tegotae", "cruse", "tegotae+cruse")
 WEIGHTINGS: tuple[str, ...] = ("owaki", "normalised", "back-to-front")
@@ -85,13 +85,11 @@ class CoordinationParams:
         excited with ``antiphase_weight`` while its partner is between ``0.5 - antiphase_window`` and
         half a cycle past the partner's own lift-off, so partners settle half a cycle apart, as the
         contralateral legs of insects alternate (:cite:`wilson1966`). 0: off.
-    antiphase_min_duty, antiphase_max_duty : float
-        ``cruse``: the half-cycle target acts on a leg only while its stance share (``duty``) is at least
-        ``antiphase_min_duty`` and below ``antiphase_max_duty`` (0 and 1: at every stance share). A
-        tetrapod keeps four feet down, which needs a stance share of at least 2/3; below that a pattern
-        with two tripods is the one left, and its partners are half a cycle apart. Under a stance share of
-        1/2, partners exactly half a cycle apart are both in the air for part of each cycle (chapter 12's
-        preset ``scheduled`` sets 1/2 and 2/3: the target then leaves its slow end and its fastest MI alone).
+    antiphase_max_duty : float
+        ``cruse``: the half-cycle target acts on a leg only while its stance share (``duty``) is below
+        this (1: at every stance share). A tetrapod keeps four feet down, which needs a stance share of
+        at least 2/3; below that a pattern with two tripods is the one left, and its partners are half a
+        cycle apart (chapter 12's preset ``scheduled`` sets 2/3: the target then leaves its slow end alone).
     hold_timeout_s : float
         Longest rule-1 hold, s.
     reset : bool
@@ -117,8 +115,7 @@ class CoordinationParams:
     rule1_contralateral: bool = True  # the book's choice: neighbours on both sides never lift off together
     antiphase_weight: float = 0.0  # off: chapter 12's slow end tries it
     antiphase_window: float = 0.1  # the book's choice: the last tenth of a cycle before the half
-    antiphase_min_duty: float = 0.0  # at every stance share
-    antiphase_max_duty: float = 1.0
+    antiphase_max_duty: float = 1.0  # at every stance share
     hold_timeout_s: float = 0.3  # design choice: longer than the 0.2-s swing
     reset: bool = False
     reset_up: float = 0.25  # Sun et al. 2021 (second-hand): low-passed load crossing 0.25 upward
@@ -137,11 +134,7 @@ class CoordinationParams:
         check_in_range(owner, "rule2_delay_s", self.rule2_delay_s, 0.0, 1.0)  # s; a stance lasts 0.2-0.5 s
         check_bool(owner, "rule1_contralateral", self.rule1_contralateral)
         check_in_range(owner, "antiphase_window", self.antiphase_window, 0.0, 0.5, low_open=True)
-        check_in_range(owner, "antiphase_min_duty", self.antiphase_min_duty, 0.0, 1.0)
         check_in_range(owner, "antiphase_max_duty", self.antiphase_max_duty, 0.0, 1.0, low_open=True)
-        if self.antiphase_min_duty >= self.antiphase_max_duty:
-            raise invalid(owner, "antiphase_min_duty", self.antiphase_min_duty,
-                          f"below antiphase_max_duty ({self.antiphase_max_duty:g})")
         check_in_range(owner, "hold_timeout_s", self.hold_timeout_s, 0.0, 10.0, low_open=True)
         check_bool(owner, "reset", self.reset)
         check_in_range(owner, "reset_up", self.reset_up, 0.0, 10.0, low_open=True)
@@ -256,7 +249,7 @@ def cruse_rates(psi: np.ndarray, duty: np.ndarray, period_s: float,
     the last 40 % of stance of the leg in front (``rule3_weight``, rising linearly to lift-off) or of the
     partner (``rule3_contra``) excites it. The half-cycle target (``antiphase_weight``): the partner in the
     last ``antiphase_window`` cycle before half a cycle past its lift-off excites it, a leg whose stance share
-    is at least ``antiphase_min_duty`` and below ``antiphase_max_duty``. The excitation speeds up
+    is below ``antiphase_max_duty``. The excitation speeds up
     stance from ``excite_from`` of it on: ``rate = 1 + cruse_gain x excitation``. ``present`` (6,) bool:
     the legs the rules see (:func:`neighbour_matrices`; None: all).
     """
@@ -271,8 +264,7 @@ def cruse_rates(psi: np.ndarray, duty: np.ndarray, period_s: float,
     if params.antiphase_weight:  # off by default: the other cells' rates stay bit for bit as they were
         since_lift = np.mod(psi - duty, 1.0)
         near_half = ((since_lift >= 0.5 - params.antiphase_window) & (since_lift < 0.5)).astype(float)
-        acts = (duty >= params.antiphase_min_duty) & (duty < params.antiphase_max_duty)
-        weight = np.where(acts, params.antiphase_weight, 0.0)
+        weight = np.where(duty < params.antiphase_max_duty, params.antiphase_weight, 0.0)
         excitation = excitation + weight * (near_half @ contralateral.T)
     rate = np.where(~swing & (stance_share >= params.excite_from), 1.0 + params.cruse_gain * excitation, 1.0)
     blockers = posterior + (contralateral if params.rule1_contralateral else 0.0)

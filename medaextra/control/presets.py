@@ -36,14 +36,11 @@ SOFT_FEET: tuple = (("foot_stiffness_n_m", SOFT_FOOT_STIFFNESS_N_M), ("foot_damp
 COMPLIANT_JOINTS: tuple = (("actuation.mode", "spring"),)
 """SimParams change for spring + damper joints (chapter 9)."""
 
-PARTNER_TARGET: tuple = (("coordination.antiphase_weight", 1.0), ("coordination.antiphase_min_duty", 0.5),
-                         ("coordination.antiphase_max_duty", 2.0 / 3.0))
+PARTNER_TARGET: tuple = (("coordination.antiphase_weight", 0.5), ("coordination.antiphase_max_duty", 2.0 / 3.0))
 """ControllerParams changes of the ``scheduled`` preset on top of its base: Cruse's rules with the partners'
-half-cycle target, where the stance share allows no tetrapod (under 2/3) and leaves each pair a foot on the ground
-(at least 1/2). The weight is the book's choice, from trial runs for chapter 12 outside its build (12 seeds x 20 s
-on the scheduled springs): at MI 0.1 weights 0.5 and 1 both brought every seed under 1 deg/s, weight 1 with the
-tripods' lift-offs closer together (median TCS 0.75 against 0.68); at MI 0.13 (stance share 0.475) weight 1 left
-10 of the 12 unlocked, hence the lower bound."""
+half-cycle target, where the stance share allows no tetrapod (under 2/3). The weight is the book's choice, from
+trial runs for chapter 12 outside its build (12 seeds x 20 s on the scheduled springs: at MI 0.1 weights 0.5 and 1
+both brought every seed under 1 deg/s; at MI 0.13 weight 1 left 10 of the 12 unlocked)."""
 
 SPRING_SCHEDULE: tuple[tuple[float, float], ...] = ((0.065, 80.0), (0.1, 145.0), (0.13, 320.0))
 """(MI, joint spring in N m/rad) knots of the ``scheduled`` preset, the book's choice (chapter 12; the scans it
@@ -111,7 +108,7 @@ REGISTRY: dict[str, Preset] = {
                         sim_schedule=(("actuation.spring_nm_per_rad", SPRING_SCHEDULE),),
                         about="chapter 12's winner on joint springs that stiffen with speed (SPRING_SCHEDULE: "
                               "80 N m/rad up to MI 0.065, 145 at 0.1, 320 at 0.13), its partners held half a cycle "
-                              "apart where the stance share is from 1/2 to 2/3 (PARTNER_TARGET)"),
+                              "apart where the stance share is under 2/3 (PARTNER_TARGET)"),
     "adapted": Preset("coordinated", controller=(("impedance.rule", "stance"),),
                       about="chapter 12's winner on joint springs that learn their stiffness, one setting for every "
                             "MI: softer while feet lose their load in commanded stance (medaextra.control.impedance)"),

@@ -6,7 +6,7 @@ At the slow end the winner forms a tetrapod only on soft joints
 on stiff ones. :data:`SPRING_SCHEDULE` joins the two: a spring per MI, interpolated linearly between knots
 (:func:`scheduled_spring`). Its cells (:func:`scheduled_cell`) are the winner's mechanism cells with that
 one :class:`~medaextra.sim.physics.SimParams` change and the partners' half-cycle target where the stance share
-is from 1/2 to 2/3 (:data:`~medaextra.control.presets.PARTNER_TARGET`: on the springs alone the locked tripods turn
+is under 2/3 (:data:`~medaextra.control.presets.PARTNER_TARGET`: on the springs alone the locked tripods turn
 more, :func:`partner_numbers`); the preset ``scheduled`` (:data:`medaextra.control.presets.REGISTRY`) is the
 same body, its cell at any MI resolving to the same parameters (``medaextra selforg --preset scheduled --mi
 MI``); without the target, each MI reruns as ``medaextra selforg --mechanism "Cruse's rules" --mi MI --sim-set
@@ -257,9 +257,8 @@ def partner_numbers(sweep: dict, without, operating_mi: float, slow_twin) -> dic
     Returns
     -------
     dict
-        ``weight``, ``bounds`` (the target's weight and its stance-share bounds, low and high); ``off_at``,
-        the MIs of ``sweep`` where no leg's stance share (the network's) is within the bounds, where the
-        target acts on no leg;
+        ``weight``, ``bound`` (the target's weight and stance-share bound); ``off_at``, the MIs of ``sweep``
+        whose legs' stance share (the network's) is at or above the bound, where the target acts on no leg;
         ``slow_same``: the slowest MI's walks are those of ``slow_twin`` (:func:`same_walks`); at
         ``operating_mi`` with and without the target: ``median`` heading rate (deg/s), ``straight`` share
         (under 1 deg/s) and ``tripod`` share, each a pair (with, without); ``separated``: the rates with the
@@ -268,12 +267,11 @@ def partner_numbers(sweep: dict, without, operating_mi: float, slow_twin) -> dic
     """
     mis = sorted(sweep)
     coordination = sweep[mis[0]].params.controller_params().coordination
-    duty = {mi: network_for(sweep[mi].params.controller_params()).duty_factor for mi in mis}
+    duty = {mi: float(network_for(sweep[mi].params.controller_params()).duty_factor.min()) for mi in mis}
     here = sweep[operating_mi]
     rates = (heading_rates(here), heading_rates(without))
-    low, high = coordination.antiphase_min_duty, coordination.antiphase_max_duty
-    return {"weight": coordination.antiphase_weight, "bounds": (low, high),
-            "off_at": [mi for mi in mis if not np.any((duty[mi] >= low) & (duty[mi] < high))],
+    return {"weight": coordination.antiphase_weight, "bound": coordination.antiphase_max_duty,
+            "off_at": [mi for mi in mis if duty[mi] >= coordination.antiphase_max_duty],
             "slow_same": same_walks(sweep[mis[0]], slow_twin),
             "median": tuple(float(np.median(r)) if len(r) else None for r in rates),
             "straight": (here.straight_fraction(), without.straight_fraction()),
@@ -284,7 +282,7 @@ def partner_numbers(sweep: dict, without, operating_mi: float, slow_twin) -> dic
 def partner_glue(numbers: dict, operating_mi: float) -> dict:
     """:func:`partner_numbers` as chapter 12's text names them, for :func:`medaextra.notebook.glue_all`."""
     n = numbers
-    return {"pt_weight": (n["weight"], "g"), "pt_low": (n["bounds"][0], ".2f"), "pt_high": (n["bounds"][1], ".2f"), "pt_mi": (operating_mi, "g"),
+    return {"pt_weight": (n["weight"], "g"), "pt_bound": (n["bound"], ".2f"), "pt_mi": (operating_mi, "g"),
             "pt_off": (listed([f"{mi:g}" for mi in n["off_at"]]), None),
             "pt_rate": (n["median"][0], ".2f"), "pt_rate_alone": (n["median"][1], ".2f"),
             "pt_straight": (n["straight"][0], ".2f"), "pt_straight_alone": (n["straight"][1], ".2f"),
