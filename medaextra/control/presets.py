@@ -40,7 +40,10 @@ PARTNER_TARGET: tuple = (("coordination.antiphase_weight", 0.5), ("coordination.
 """ControllerParams changes of the ``scheduled`` preset on top of its base: Cruse's rules with the partners'
 half-cycle target, where the stance share allows no tetrapod (under 2/3). The weight is the book's choice, from
 trial runs for chapter 12 outside its build (12 seeds x 20 s on the scheduled springs: at MI 0.1 weights 0.5 and 1
-both brought every seed under 1 deg/s; at MI 0.13 weight 1 left 10 of the 12 unlocked)."""
+both brought every seed under 1 deg/s; at MI 0.13 weight 1 left 10 of the 12 unlocked). Weight 1 with the target
+off under a stance share of 1/2 (chapter 12 in full, once) drew the tripods' lift-offs closer (median TCS 0.75
+against 0.68) but cost robustness: at friction 1.0 4 of the 12 seeds locked (weight 0.5: 11), and without the
+middle legs 7 relocked, the median seed in 7 cycles (0.5: 11, in 2)."""
 
 SPRING_SCHEDULE: tuple[tuple[float, float], ...] = ((0.065, 80.0), (0.1, 145.0), (0.13, 320.0))
 """(MI, joint spring in N m/rad) knots of the ``scheduled`` preset, the book's choice (chapter 12; the scans it
