@@ -10,7 +10,7 @@ its book builds) the kernel writes two lines per code cell to the build's log::
 
 They go to the kernel's own standard error, the terminal or log the build writes to, never into the
 cell's outputs: the book's pages stay as they were, and a build that fails on warnings (``-W``) does not
-see them. :func:`medaextra.notebook` turns this on when a chapter imports it.
+see them. :mod:`medaextra.notebook` turns this on when a chapter imports it.
 """
 
 from __future__ import annotations
