@@ -46,12 +46,18 @@ def test_a_cell_gets_a_start_and_an_end_line_numbered_in_running_order():
     assert len(lines) == 4
 
 
-def test_log_cells_registers_once_per_shell_and_not_outside_ipython():
+def test_log_cells_registers_once_per_shell_and_not_outside_ipython(monkeypatch):
+    import IPython
+
     shell = _shell()
     first = progress.log_cells(shell)
     assert progress.log_cells(shell) is first and len(shell.events.hooks["pre_run_cell"]) == 1
     assert first.cell == 1 and first.start is not None  # the cell that registered it ends with a line too
-    assert progress.log_cells() is None  # plain Python (pytest): no IPython shell
+    monkeypatch.setattr(IPython, "get_ipython", lambda: None)  # plain Python: no shell running
+    assert progress.log_cells() is None
+    running = _shell()
+    monkeypatch.setattr(IPython, "get_ipython", lambda: running)  # in a kernel: the running shell by default
+    assert progress.log_cells() is progress.log_cells(running) and "post_run_cell" in running.events.hooks
 
 
 @pytest.mark.parametrize("value, expected", [("", False), ("0", False), ("1", True), ("On", True)])
