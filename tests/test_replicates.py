@@ -6,7 +6,7 @@ import pytest
 
 from medaextra.control import presets
 from medaextra.experiments import replicates as R
-from medaextra.experiments.walk import walk
+from medaextra.experiments.walk import walk, walks
 
 
 def test_rows_per_seed_on_one_and_two_workers_and_from_the_cache(tmp_path):
@@ -34,6 +34,31 @@ def test_many_controllers_in_one_go_are_walk_seeds_of_each(tmp_path):
     assert many["b"].equals(R.walk_seeds(b, [1, 2], seconds=4.0, jobs=1))
     with pytest.raises(ValueError, match=r"walk_seeds_many.params\['b'\]"):
         R.walk_seeds_many({"b": "thesis"}, [1], seconds=4.0)
+
+
+def test_walks_the_caller_has_give_their_seeds_rows_without_walking_again(tmp_path, monkeypatch):
+    a, b = presets.preset("corrected", alpha=0.1), presets.preset("thesis", alpha=0.1)
+    params = {("corrected", "fixed"): a, ("thesis", "fixed"): b}
+    walked = walks(params, seconds=4.0, seed=2, snapshots_at=(3.5,))  # the figures' runs, with their pictures
+    plain = R.walk_seeds_many(params, [1, 2, 3], seconds=4.0, jobs=1)
+    calls = []
+    monkeypatch.setattr(R, "walk", lambda p, seconds, seed: calls.append(seed) or walk(p, seconds=seconds, seed=seed))
+    given = R.walk_seeds_many(params, [1, 2, 3], seconds=4.0, jobs=1, cache_dir=tmp_path, walked=walked, walked_seed=2)
+    assert sorted(calls) == [1, 1, 3, 3]  # seed 2 of each controller came from its trace
+    assert all(given[k].equals(plain[k]) for k in params)  # the same rows, to the bit
+    calls.clear()
+    again = R.walk_seeds_many(params, [1, 2, 3], seconds=4.0, jobs=1, cache_dir=tmp_path)
+    assert sorted(calls) == [2, 2] and all(again[k].equals(plain[k]) for k in params)  # seed 2 was not cached
+    one = {("thesis", "fixed"): walked[("thesis", "fixed")]}  # a trace for some of the controllers only
+    assert R.walk_seeds_many(params, [2], seconds=4.0, jobs=1, walked=one, walked_seed=2)[("thesis", "fixed")].equals(
+        plain[("thesis", "fixed")].loc[[2]])
+    with pytest.raises(ValueError, match=r"walk_seeds_many.walked_seed = 5 is invalid"):
+        R.walk_seeds_many(params, [1, 2], seconds=4.0, walked=walked, walked_seed=5)
+    swapped = {("corrected", "fixed"): walked[("thesis", "fixed")]}
+    with pytest.raises(ValueError, match=r"walk_seeds_many.walked\[\('corrected', 'fixed'\)\] = 'thesis, fixed'"):
+        R.walk_seeds_many(params, [2], seconds=4.0, walked=swapped, walked_seed=2)
+    with pytest.raises(ValueError, match=r"walk_seeds_many.walked\[.*\] = 4.0 is invalid: must be a walk of 3 s"):
+        R.walk_seeds_many(params, [2], seconds=3.0, walked=one, walked_seed=2)
 
 
 @pytest.mark.parametrize("seeds", [[], [-1], [1.5], "12", None])

@@ -25,7 +25,7 @@ from medaextra.experiments.cluster import cached_groups, compute
 from medaextra.experiments.walk import walk
 from medaextra.legs import LEGS
 from medaextra.sim.trace import Trace, touchdowns
-from medaextra.validation import check_instance, check_seeds
+from medaextra.validation import check_instance, check_seeds, invalid
 
 CACHE_NAMESPACE = "replicates.seed_row"
 MAX_SEEDS: int = 200
@@ -117,24 +117,56 @@ def walk_seeds(params: ControllerParams, seeds, seconds: float, jobs: int | None
 
 
 def walk_seeds_many(params: dict, seeds, seconds: float, jobs: int | None = None, scheduler: str | None = None,
-                    cache_dir: Path | str | None = None, timeout_s: float = 10.0) -> dict:
+                    cache_dir: Path | str | None = None, timeout_s: float = 10.0, walked: dict | None = None,
+                    walked_seed: int | None = None) -> dict:
     """:func:`walk_seeds` of each controller of ``params`` (key -> ControllerParams) on the same seeds, in
     one go: every walk not in the cache is one task of one pool, so the workers stay busy from the first
-    controller to the last. Returns key -> the frame :func:`walk_seeds` returns."""
+    controller to the last. Returns key -> the frame :func:`walk_seeds` returns.
+
+    ``walked`` (key -> Trace) holds walks the caller already has, each ``walk(params[key], seconds,
+    walked_seed)`` with the default simulator (the figures' runs of
+    :func:`medaextra.experiments.walk.walks`, labelled by their keys): their rows of seed ``walked_seed``
+    are computed from these traces instead of walking again. Such rows are not written to the cache (this
+    function cannot tell that a trace is that walk); a trace whose label, seed or length does not fit is
+    an error."""
     for key, p in params.items():
         check_instance("walk_seeds_many", f"params[{key!r}]", p, ControllerParams)
-    frames = _walk_seeds(list(params.values()), seeds, seconds, jobs, scheduler, cache_dir, timeout_s, "walk_seeds_many")
+    given = _given_rows(params, seeds, seconds, walked or {}, walked_seed)
+    frames = _walk_seeds(list(params.values()), seeds, seconds, jobs, scheduler, cache_dir, timeout_s,
+                         "walk_seeds_many", [given.get(key, {}) for key in params])
     return dict(zip(params, frames))
 
 
-def _walk_seeds(params: list, seeds, seconds: float, jobs, scheduler, cache_dir, timeout_s, owner: str) -> list:
+def _given_rows(params: dict, seeds, seconds: float, walked: dict, seed: int | None) -> dict:
+    """key -> {seed: row} of the traces ``walked`` (see :func:`walk_seeds_many`)."""
+    if not walked:
+        return {}
+    if seed is None or seed not in check_seeds("walk_seeds_many", seeds, MAX_SEEDS):
+        raise invalid("walk_seeds_many", "walked_seed", seed, "one of the seeds")
+    rows = {}
+    for key, trace in walked.items():
+        check_instance("walk_seeds_many", f"walked[{key!r}]", trace, Trace)
+        label = ", ".join(map(str, key)) if isinstance(key, tuple) else str(key)
+        if key not in params or trace.label != label:
+            raise invalid("walk_seeds_many", f"walked[{key!r}]", trace.label, f"a walk labelled {label!r} of a key of params")
+        if trace.failure is None and abs(float(trace.t[-1]) - seconds) > trace.dt:
+            raise invalid("walk_seeds_many", f"walked[{key!r}]", float(trace.t[-1]), f"a walk of {seconds:g} s")
+        rows[key] = {seed: json_ready(seed_row(trace, params[key]))}
+    return rows
+
+
+def _walk_seeds(params: list, seeds, seconds: float, jobs, scheduler, cache_dir, timeout_s, owner: str,
+                given: list | None = None) -> list:
     seeds = check_seeds(owner, seeds, MAX_SEEDS)
+    given = given or [{} for _ in params]  # per controller: seed -> row the caller's trace gave
     cache = ResultCache(cache_dir, fingerprint=closure_fingerprint([__name__])) if cache_dir is not None else None
     fn = partial(_one, float(seconds))
-    groups = [({"params": json_ready(asdict(p)), "seconds": float(seconds)}, seeds) for p in params]
+    groups = [({"params": json_ready(asdict(p)), "seconds": float(seconds)}, [s for s in seeds if s not in g])
+              for p, g in zip(params, given)]
     out = cached_groups(groups, lambda todo: compute(fn, [(params[g], s) for g, s in todo], jobs, scheduler,
                                                      timeout_s, owner=owner), cache, CACHE_NAMESPACE)
-    return [_frame(seeds, rows) for rows in out]
+    return [_frame(seeds, [g[s] if s in g else next(it) for s in seeds])
+            for g, it in zip(given, map(iter, out))]
 
 
 def _frame(seeds: list, rows: list) -> pd.DataFrame:
