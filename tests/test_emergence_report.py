@@ -145,12 +145,18 @@ def test_recovery_cycles_targets_and_the_closing_numbers():
     assert R.clean_worst(here) == pytest.approx(0.8)
     assert R.share_low(here) == pytest.approx(stats.wilson_interval(10, 20)[0]) and 0.2 < R.share_low(here) < 0.5
     scan = {(a, r): result(10, n=20) for a in E.SCAN_ALPHAS for r in E.SCAN_RATIOS}
-    g = R.closing_glue(scan, here, 0.5)
+    best = (E.SCAN_ALPHAS[1], E.SCAN_RATIOS[1])
+    g = R.closing_glue(scan, best, here, 0.5)
     assert g["g0_verdict"] == "scores as high (0.50)" and g["clean_worst"] == (pytest.approx(0.8), ".0%")
     conv = here.agreement("measured").median_convergence_cycles
     assert conv is not None and g["conv_s"] == f"{conv * 0.5:.0f}"  # cycles of a 0.5-s period, in seconds
     none = result(0, n=20, clean_share=[1.0] * 6, contact_duty_factor=[0.6] * 6, commanded_duty_factor=[0.6] * 6)
-    assert R.closing_glue(scan, none, 0.5)["conv_s"] == "-"  # no seed converges
+    assert R.closing_glue(scan, best, none, 0.5)["conv_s"] == "-"  # no seed converges
+    # the rule without neighbours is compared with the scan's own cell of the operating point, on the scan's
+    # seeds: a longer run of the operating point on more seeds (here, 10 of 20) does not enter the verdict
+    small = {k: result(1, n=12) for k in scan} | {best: result(12, n=12)}
+    assert R.closing_glue(small, best, here, 0.5)["g0_verdict"] == "scores at most 0.08, lower by more than chance"
+    assert R.closing_glue(small, best, none, 0.5)["g0_verdict"] == "scores at most 0.08, lower by more than chance"
 
 
 def test_only_seeds_that_fell_may_lack_a_stance_share():

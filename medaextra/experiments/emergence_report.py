@@ -282,10 +282,11 @@ def share_low(result: SelforgResult) -> float:
     return wilson_interval(round(score(result) * n), n)[0]
 
 
-def closing_glue(scan: dict, here: SelforgResult, period_s: float) -> dict:
-    """The closing comparison: how the scan's own-load rule alone (g = 0) scores against the operating point
-    ``here`` (:func:`~medaextra.experiments.emergence.no_neighbour_text`), the median convergence in seconds
-    (cycles of ``period_s``; "-" when the median seed does not converge) and the worst leg's clean share."""
+def closing_glue(scan: dict, best: tuple, here: SelforgResult, period_s: float) -> dict:
+    """The closing comparison: how the scan's own-load rule alone (g = 0) scores against the scan's cell
+    ``best`` of the operating point, on the same seeds (:func:`~medaextra.experiments.emergence.no_neighbour_text`);
+    the operating point ``here``'s median convergence in seconds (cycles of ``period_s``; "-" when the median
+    seed does not converge) and its worst leg's clean share."""
     conv = here.agreement("measured").median_convergence_cycles
-    return {"g0_verdict": no_neighbour_text(scan, score(here), len(here.seeds)),
+    return {"g0_verdict": no_neighbour_text(scan, score(scan[best]), len(scan[best].seeds)),
             "conv_s": "-" if conv is None else f"{conv * period_s:.0f}", "clean_worst": (clean_worst(here), ".0%")}
