@@ -27,6 +27,7 @@ def test_design_and_sweep_numbers_are_read_from_their_tables(cells):
     clean = {R.DESIGN: _prediction(tripod + 0.02, 0.9), R.CRUSE: _prediction(tripod + 0.1, 0.9)}
     body = {(R.DESIGN[0], 0.05): half, (R.CRUSE[0], 0.05): half}
     n = R.design_numbers(compare, noisy, clean, body, (0.05, 0.1))
+    assert R.design_models({"other": 0, R.CRUSE: 1, R.DESIGN: 2}) == {R.DESIGN: 2, R.CRUSE: 1}  # the two it reads
     assert n["cruse_d"] == [0.02, 0.01] and n["basins"] == [0.2, 0.6] and n["slow_locked"] == [1.0, 1.0]
     assert n["design_err"] == pytest.approx([0.02, 0.1])
     g = R.design_glue(n)

@@ -74,10 +74,17 @@ def pulse_glue(in_stance: dict) -> dict:
             "cruse_max": (in_stance["Cruse's rules"], ".3f")}
 
 
+def design_models(models: dict) -> dict:
+    """Of ``models`` (key -> PhaseModel), the two whose noise-free predictions :func:`design_numbers` reads:
+    :data:`DESIGN`'s and :data:`CRUSE`'s, in this order."""
+    return {key: models[key] for key in (DESIGN, CRUSE)}
+
+
 def design_numbers(compare, noisy: dict, clean: dict, body: dict, mis, slow_mi: float = 0.05) -> dict:
     """The model-design comparison: ``cruse_d`` (Cruse's rules' model-to-body distance at each of ``mis``,
     from :func:`~medaextra.experiments.coordination.model_table` ``compare``), and for the design and Cruse's
-    rules (in this order) ``design_err`` (the noise-free prediction's distance from the tripod template),
+    rules (in this order; ``clean`` needs only their keys, :func:`design_models`) ``design_err`` (the
+    noise-free prediction's distance from the tripod template),
     ``basins`` (the noisy prediction's main basin) and ``slow_locked`` (the body's locked share at
     ``slow_mi``); ``model_fails``, the rows where the model misses the body."""
     return {"cruse_d": [compare.loc[(CRUSE[0], mi), "distance [cycles]"] for mi in mis],
