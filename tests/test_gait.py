@@ -91,6 +91,27 @@ def test_circular_std_values():
     assert G.circular_std(np.array([0.0, np.nan])) == np.inf
 
 
+@pytest.mark.parametrize("window", [3, 8, 10, 12])
+def test_lock_windows_are_each_windows_circular_std_and_cv_to_the_bit(window):
+    rng = np.random.default_rng(window)
+    for k in (0, window - 1, window, 40):  # no window, still none, one, many
+        phases = rng.random((k, 6)) * 0.3 + rng.random(6)
+        periods = 0.5 + 0.05 * rng.standard_normal(k)
+        if k > 5:
+            phases[5, 2] = np.nan  # a leg without an event there: its windows are inf
+        lock = G.LockCriterion(window=window)
+        std, cv, ok = G.lock_windows(phases, periods, lock)
+        n = max(k - window + 1, 0)
+        assert std.shape == (n, 6) and cv.shape == ok.shape == (n,)
+        for w in range(n):
+            assert np.array_equal(std[w], G.circular_std(phases[w:w + window], axis=0))  # the same bits
+            chunk = periods[w:w + window]
+            assert cv[w] == chunk.std() / chunk.mean()
+        assert np.array_equal(ok, np.all(std < lock.std_max_rad, axis=1) & (cv < lock.cv_max))
+        if k > 5 and n:
+            assert np.isinf(std[max(0, 6 - window):6, 2]).all() and not ok[max(0, 6 - window):6].any()
+
+
 def test_recovery_after_a_knock_and_with_a_leg_left_out():
     tripod = np.array(TRIPOD)
     knocked = tripod.copy()

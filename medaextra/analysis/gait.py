@@ -99,8 +99,12 @@ def event_phases(lift: list[np.ndarray], reference: int = 5) -> tuple[np.ndarray
 
 def circular_std(phases: np.ndarray, axis: int = 0) -> np.ndarray:
     """Circular standard deviation (rad) of phases in cycles; NaN entries make the result inf."""
-    z = np.exp(2j * np.pi * np.asarray(phases, float))
-    r = np.minimum(np.abs(np.mean(z, axis=axis)), 1.0)  # rounding can push |mean| a hair above 1
+    return _resultant_std(np.mean(np.exp(2j * np.pi * np.asarray(phases, float)), axis=axis))
+
+
+def _resultant_std(mean: np.ndarray) -> np.ndarray:
+    """The circular standard deviation (rad) of a mean resultant vector ``mean`` (complex); inf for NaN."""
+    r = np.minimum(np.abs(mean), 1.0)  # rounding can push |mean| a hair above 1
     with np.errstate(divide="ignore", invalid="ignore"):
         out = np.sqrt(-2.0 * np.log(r))
     return np.where(np.isfinite(out), out, np.inf)
@@ -238,9 +242,18 @@ def lock_windows(phases: np.ndarray, periods: np.ndarray, lock: LockCriterion | 
     """
     lock = lock or LockCriterion()
     window, std_max, cv_max = lock.window, lock.std_max_rad, lock.cv_max
+    phases, periods = np.asarray(phases, float), np.asarray(periods, float)
     n_win = max(len(phases) - window + 1, 0)
-    wstd = np.array([circular_std(phases[k:k + window], axis=0) for k in range(n_win)]).reshape(n_win, phases.shape[1])
-    wcv = np.array([periods[k:k + window].std() / periods[k:k + window].mean() for k in range(n_win)])
+    if n_win:  # every window at once: the sums run over the window's rows in order, as circular_std's mean
+        z = np.exp(2j * np.pi * phases)  # does, so that each window's value is bit for bit circular_std's
+        total = z[:n_win].copy()
+        for j in range(1, window):
+            total += z[j:j + n_win]
+        wstd = _resultant_std(total / window)
+        view = np.lib.stride_tricks.sliding_window_view(periods, window)
+        wcv = view.std(axis=1) / view.mean(axis=1)
+    else:
+        wstd, wcv = np.zeros((0, phases.shape[1])), np.zeros(0)
     kept = wstd if keep is None else wstd[:, keep]
     ok = np.all(kept < std_max, axis=1) & (wcv < cv_max) if n_win else np.zeros(0, bool)
     return wstd, wcv, ok
