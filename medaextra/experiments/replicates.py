@@ -127,8 +127,8 @@ def walk_seeds_many(params: dict, seeds, seconds: float, jobs: int | None = None
     walked_seed)`` with the default simulator (the figures' runs of
     :func:`medaextra.experiments.walk.walks`, labelled by their keys): their rows of seed ``walked_seed``
     are computed from these traces instead of walking again. Such rows are not written to the cache (this
-    function cannot tell that a trace is that walk); a trace whose label, seed or length does not fit is
-    an error."""
+    function cannot tell that a trace is that walk); a trace whose label or length does not fit, or a
+    ``walked_seed`` that is not one of ``seeds``, is an error."""
     for key, p in params.items():
         check_instance("walk_seeds_many", f"params[{key!r}]", p, ControllerParams)
     given = _given_rows(params, seeds, seconds, walked or {}, walked_seed)
@@ -148,7 +148,8 @@ def _given_rows(params: dict, seeds, seconds: float, walked: dict, seed: int | N
         check_instance("walk_seeds_many", f"walked[{key!r}]", trace, Trace)
         label = ", ".join(map(str, key)) if isinstance(key, tuple) else str(key)
         if key not in params or trace.label != label:
-            raise invalid("walk_seeds_many", f"walked[{key!r}]", trace.label, f"a walk labelled {label!r} of a key of params")
+            raise invalid("walk_seeds_many", f"walked[{key!r}]", trace.label,
+                          f"a walk labelled {label!r} of a key of params")
         if trace.failure is None and abs(float(trace.t[-1]) - seconds) > trace.dt:
             raise invalid("walk_seeds_many", f"walked[{key!r}]", float(trace.t[-1]), f"a walk of {seconds:g} s")
         rows[key] = {seed: json_ready(seed_row(trace, params[key]))}
