@@ -22,7 +22,7 @@ from medaextra.cache import ResultCache, StaleCodeError, closure_fingerprint, js
 from medaextra.control.controller import ControllerParams
 from medaextra.control.cpg import period
 from medaextra.experiments.cluster import cached_groups, compute
-from medaextra.experiments.walk import walk
+from medaextra.experiments.walk import walk, walk_label
 from medaextra.legs import LEGS
 from medaextra.sim.trace import Trace, touchdowns
 from medaextra.validation import check_instance, check_seeds, invalid
@@ -146,7 +146,7 @@ def _given_rows(params: dict, seeds, seconds: float, walked: dict, seed: int | N
     rows = {}
     for key, trace in walked.items():
         check_instance("walk_seeds_many", f"walked[{key!r}]", trace, Trace)
-        label = ", ".join(map(str, key)) if isinstance(key, tuple) else str(key)
+        label = walk_label(key)
         if key not in params or trace.label != label:
             raise invalid("walk_seeds_many", f"walked[{key!r}]", trace.label,
                           f"a walk labelled {label!r} of a key of params")

@@ -238,9 +238,13 @@ def walks(params: dict, jobs: int | None = None, **walk_kwargs) -> dict:
         check_instance("walks", f"params[{key!r}]", p, ControllerParams)
     if "label" in walk_kwargs:
         raise invalid("walks", "label", walk_kwargs["label"], "left out (each walk is labelled by its key)")
-    items = [(p, {**walk_kwargs, "label": ", ".join(map(str, key)) if isinstance(key, tuple) else str(key)})
-             for key, p in params.items()]
+    items = [(p, {**walk_kwargs, "label": walk_label(key)}) for key, p in params.items()]
     return dict(zip(params, run_parallel(_walk_item, items, jobs=jobs)))
+
+
+def walk_label(key) -> str:
+    """The label :func:`walks` gives the walk of ``key``: a tuple's parts joined by ", ", else ``str(key)``."""
+    return ", ".join(map(str, key)) if isinstance(key, tuple) else str(key)
 
 
 def _walk_item(item: tuple) -> Trace:
