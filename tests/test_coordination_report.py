@@ -123,7 +123,8 @@ def test_ground_numbers_read_each_locked_seed_s_legs_off_the_level_floor_s_place
         for name in ("middle legs off", "middle legs off, not skipped", "one leg off")})
     assert g["met"] == (2, "d") and g["n_goals"] == (3, "d") and g["fr_off"] == ("0.40", None)
     assert g["fr_locked"] == (1.0, ".2f") and g["fr_keeps"] == (0.0, ".2f") and g["fr_both"] == (0.25, ".2f")
-    assert g["ml_cycles"] == ("3.0", None) and g["ol_cycles"] == ("-", None) and g["ms_trot"] == (0.25, ".2f")
+    assert g["ml_cycles"] == ("3.0", None) and g["ms_trot"] == (0.25, ".2f")
+    assert not any(k.startswith("ol_") for k in g)  # one leg off: five_leg_glue
     kept = R.ground_numbers(*_friction_cells(cells, tripod, [tripod] * 4))
     assert kept["keeps"] == 1.0 and kept["fore_only"] == 0.0 and not R.second_basin(kept)  # the same pattern kept
     few = R.ground_numbers(*_friction_cells(cells, tripod, [one] * 4, locked=1))
@@ -189,3 +190,62 @@ def test_the_neighbour_input_glue_and_the_fore_legs_check():
                                     "hind_in": (pytest.approx(0.9), ".1f")}
     assert R.fore_input_low(inputs)
     assert not R.fore_input_low(inputs.iloc[::-1])  # the normalised weighting first: every leg gets 1
+
+
+
+def _one_leg_cell(cell, pre_final, relocked):
+    """A run of ``cell`` that folds RF up: per seed RM's phase before the loss and over the last window
+    (``pre_final`` pairs, LM's last phase 0.4) and cycles to relock (None: never)."""
+    from dataclasses import replace
+
+    seeds = []
+    for k, ((pre, final), cycles) in enumerate(zip(pre_final, relocked)):
+        s = _seed(k + 1, np.nan_to_num(R.TROT), np.nan_to_num(R.TROT))
+        rec = {"relocked_cycles": cycles, "pre_phases": [0.5, pre, 0.5, 0.0, 0.5, 0.0],
+               "final_phases": [None, final, 0.6, 0.0, 0.4, 0.0]}
+        seeds.append(replace(s, measured=replace(s.measured, recovery=rec)))
+    return SelforgResult(cell, seeds)
+
+
+def _level(cell, tcs, duty, tripods):
+    from dataclasses import replace
+
+    seeds = [replace(_seed(k + 1, TEMPLATES["tripod"], TEMPLATES["tripod"], contact=duty), tcs=tcs)
+             for k in range(tripods)]
+    seeds += [replace(_seed(k + 1, RIPPLE, RIPPLE, locked=False, contact=duty), tcs=None) for k in range(tripods, 4)]
+    return SelforgResult(cell, seeds)
+
+
+def test_five_leg_numbers_read_the_leg_behind_the_lost_one_and_the_claims_need_each_part():
+    from medaextra.experiments import stiffness as K
+
+    cells, keys = K.robust_cells(0.1, 20.0), K.lost_leg_keys()
+    perturbed = {"one leg off": _one_leg_cell(cells["one leg off"], [(0.98, 0.05), (0.0, 0.9), (0.02, 0.3)], [None] * 3),
+                 keys["slower"]: _one_leg_cell(cells[keys["slower"]], [(0.0, 0.42), (0.97, 0.4), (None, 0.45)], [4, None, 2]),
+                 keys["short"]: _one_leg_cell(cells[keys["short"]], [(0.0, 0.95), (0.97, 0.1), (0.0, 0.5)], [3, 5, 4]),
+                 keys["level"]: _level(cells[keys["level"]], 0.5, 0.62, 3)}
+    n = R.five_leg_numbers(perturbed, _level(cells["one leg off"], 0.7, 0.58, 4))
+    assert n["here"]["moved"] == pytest.approx(1 / 3)  # 0.02 -> 0.3 moved; 0.98 -> 0.05 and 0 -> 0.9 (circularly 0.1) did not
+    assert n["slower"]["moved"] == pytest.approx(2 / 3)  # no phase before the loss: not moved
+    assert n["here"]["phase"] == pytest.approx(float(np.mod(np.angle(np.exp(2j * np.pi * np.array([0.05, 0.9, 0.3])).mean())
+                                                            / (2 * np.pi), 1.0)))
+    assert n["slower"]["lm_phase"] == pytest.approx(0.4) and n["short"]["relocked"] == 1.0 and n["short"]["cycles"] == 4.0
+    assert n["slower"]["relocked"] == pytest.approx(2 / 3) and n["slower"]["cycles"] == 3.0
+    assert n["here"]["stance"] == pytest.approx(0.575) and n["slower"]["stance"] == n["short"]["stance"] == pytest.approx(0.625)
+    assert n["level"] == {"tripod": 1.0, "tcs": 0.7, "duty": pytest.approx(0.58)}
+    assert n["level short"] == {"tripod": 0.75, "tcs": 0.5, "duty": pytest.approx(0.62)}
+    assert not R.five_legs_need_stance(n)  # RM moved in 1/3 with the short swing, over a quarter
+    ok = {**n, "short": {**n["short"], "moved": 0.0}}
+    assert not R.five_legs_need_stance(ok)  # at MI 0.08 RM moved in 2/3 against 1/3: not half the seeds more
+    assert R.five_legs_need_stance(ok, moved=0.3)
+    assert not R.five_legs_need_stance({**ok, "slower": {**ok["slower"], "relocked": 0.0}}, moved=0.3)  # no more than at MI 0.1
+    assert not R.five_legs_need_stance({**ok, "short": {**ok["short"], "relocked": 0.4}}, moved=0.3)  # under half more
+    assert not R.five_legs_need_stance(ok, moved=0.3, cycles=3.0)
+    assert not R.five_legs_need_stance(ok, moved=0.3, together=0.01)  # RM's mean last phase ~0.42, LM's 0.4
+    assert not R.five_legs_need_stance({**ok, "here": {**ok["here"], "stance": 0.6}}, moved=0.3)  # 3/5 at MI 0.1
+    assert R.short_swing_cost(n) and not R.short_swing_cost(n, tcs=0.25)
+    assert not R.short_swing_cost({**n, "level short": {**n["level short"], "tcs": None}})
+    glue = R.five_leg_glue(n)
+    assert glue["os_mi"] == (0.08, "g") and glue["sw_s"] == (0.17, "g") and glue["ol_cycles"] == ("-", None)
+    assert glue["os_cycles"] == ("3.0", None) and glue["os_stance"] == (pytest.approx(0.625), ".3f")
+    assert glue["os_lm"] == ("0.40", None) and glue["swl_tcs"] == ("0.50", None) and glue["lv_tripod"] == (1.0, ".2f")

@@ -213,3 +213,17 @@ def test_partner_numbers_read_the_rates_with_and_without_the_target_and_where_it
     assert glue["pt_off"] == ("0.04, 0.05 and 0.065", None) and glue["pt_verdict"][0].startswith("lower by more")
     fell = replace(sweep[0.1], seeds=[replace(s, heading_rate_deg_s=None) for s in sweep[0.1].seeds[:2]] + sweep[0.1].seeds[2:])
     assert len(K.heading_rates(fell)) == 4  # a seed that fell has no rate and is left out
+
+
+
+def test_the_robust_cells_fold_rf_up_at_the_slower_mi_and_with_the_shorter_swing_and_walk_that_swing_level():
+    cells, keys = K.robust_cells(0.1, 20.0), K.lost_leg_keys()
+    assert keys == {"slower": "one leg off, MI 0.08", "short": "one leg off, 0.17-s swing", "level": "level floor, 0.17-s swing"}
+    one = cells["one leg off"]
+    slower, short, level = (cells[keys[k]] for k in ("slower", "short", "level"))
+    assert slower == replace(one, mi=K.SLOWER_MI) and slower.perturbation == (("disable", "RF", 10.0),)
+    assert slower.sim_params().actuation.spring_nm_per_rad == K.scheduled_spring(K.SLOWER_MI) < K.scheduled_spring(0.1)
+    assert short.controller_params() == replace(one.controller_params(), swing_s=K.LOST_SWING_S) != one.controller_params()
+    assert short.sim_params() == level.sim_params() == one.sim_params() and short.perturbation == one.perturbation
+    assert level.controller_params() == short.controller_params() and level.perturbation == () and level.seconds == 20.0
+    assert list(K.robust_cells(0.1, 20.0, slower_mi=None)) == [k for k in cells if k not in keys.values()]

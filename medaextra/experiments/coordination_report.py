@@ -10,16 +10,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from medaextra.analysis.gait import CLASS_DISTANCE_MAX, mirror_phases, phase_distance
+from medaextra.analysis.gait import CLASS_DISTANCE_MAX, circular_mean, mirror_phases, phase_distance
 from medaextra.analysis.stats import shares_separated
 from medaextra.control.coordination import CoordinationParams
 from medaextra.control.feedback import FeedbackParams
+from medaextra.control.networks import network_for
 from medaextra.experiments.coordination import mechanism_cell, model_misses
 from medaextra.experiments.emergence import keeps_pattern
 from medaextra.experiments.selforg import Cell
-from medaextra.experiments.stiffness import NOT_SKIPPED
+from medaextra.experiments.stiffness import LOST_SWING_S, NOT_SKIPPED, SLOWER_MI, lost_leg_keys
 from medaextra.experiments.study import locked_share
-from medaextra.experiments.targets import majority_text, mean_duty, pattern_report, template_error
+from medaextra.experiments.targets import class_fraction, majority_text, mean_duty, median_tcs, pattern_report, template_error
 from medaextra.legs import LEGS
 
 DESIGN: tuple = ("Cruse, noise-free design", 0.1)
@@ -227,15 +228,95 @@ def trot_after_middle_loss(numbers: dict, relocked: float = 0.25, cycles: float 
             and skip["trot"] >= trot and seen["trot"] < 0.5 * skip["trot"])
 
 
+MOVED_CYCLES: float = 0.25
+"""How far (cycles) a leg's lift-off phase must lie from where it was before a loss for :func:`five_leg_numbers`
+to count it as moved: a quarter cycle, half-way to the other tripod."""
+
+
+def five_leg_numbers(perturbed: dict, level, leg: str = "RM") -> dict:
+    """Why a lost fore leg does not relock at the operating MI, from :func:`~medaextra.experiments.stiffness.
+    robust_cells` run (``perturbed``) and the level floor's cell at that MI (``level``).
+
+    Per cell that folds RF up (``"here"``: ``"one leg off"``; ``"slower"`` and ``"short"``: at the slower MI and
+    with the shorter swing, :func:`~medaextra.experiments.stiffness.lost_leg_keys`), of ``leg`` (the leg behind the
+    lost one): ``moved``, the share of seeds whose mean lift-off phase over the last window lies at least
+    :data:`MOVED_CYCLES` from its phase before the loss (a seed without either counts as not moved); ``phase``
+    and ``lm_phase``, the circular mean over seeds of ``leg``'s and LM's last phases (relative to LH, None
+    without any); ``stance``, the stance share the networks command (mean over the legs,
+    :func:`~medaextra.control.networks.network_for`); ``relocked`` and ``cycles`` as :func:`lost_leg_numbers`.
+    Per level-floor cell (``"level"``: ``level``; ``"level short"``: the shorter swing): ``tripod``, the share
+    of seeds locked in the tripod class; ``tcs``, the median tripod coordination strength; ``duty``, the mean
+    measured stance share."""
+    i, lm = LEGS.index(leg), LEGS.index("LM")
+    keys = lost_leg_keys()
+    out = {}
+    for key, name in (("here", "one leg off"), ("slower", keys["slower"]), ("short", keys["short"])):
+        recs = [s.measured.recovery or {} for s in perturbed[name].seeds]
+        pre, last = ([(r.get(f) or [None] * 6) for r in recs] for f in ("pre_phases", "final_phases"))
+        moved = [a[i] is not None and b[i] is not None and phase_distance([a[i]], [b[i]]) >= MOVED_CYCLES
+                 for a, b in zip(pre, last)]
+        means = [[b[j] for b in last if b[j] is not None] for j in (i, lm)]
+        out[key] = {**lost_leg_numbers(perturbed, (name,))[name], "moved": float(np.mean(moved)),
+                    "phase": float(circular_mean(means[0])) if means[0] else None,
+                    "lm_phase": float(circular_mean(means[1])) if means[1] else None,
+                    "stance": float(network_for(perturbed[name].params.controller_params()).duty_factor.mean())}
+    for key, result in (("level", level), ("level short", perturbed[keys["level"]])):
+        out[key] = {"tripod": class_fraction(result, "tripod"), "tcs": median_tcs(result), "duty": mean_duty(result)}
+    return out
+
+
+def five_legs_need_stance(numbers: dict, relocked: float = 0.5, cycles: float = 10.0, moved: float = 0.5,
+                          together: float = 0.1) -> bool:
+    """Whether :func:`five_leg_numbers` show five legs finding a pattern once they stand long enough: the networks
+    command a stance share under 3/5 at the operating MI and at least 3/5 in both other cells (five legs then
+    keep three feet down on average); with the shorter swing at least ``relocked`` more of the seeds relock,
+    the median of those within ``cycles``, the leg behind the lost one moving in at most a quarter of them; at
+    the slower MI at least ``moved`` more of the seeds move that leg, to within ``together`` cycle of LM's
+    mean phase, and more seeds relock than at the operating MI."""
+    here, slow, short = numbers["here"], numbers["slower"], numbers["short"]
+    return (here["stance"] < 0.6 <= min(slow["stance"], short["stance"])
+            and short["relocked"] >= here["relocked"] + relocked and short["cycles"] is not None
+            and short["cycles"] <= cycles and short["moved"] <= 0.25
+            and slow["moved"] >= here["moved"] + moved and slow["relocked"] > here["relocked"]
+            and None not in (slow["phase"], slow["lm_phase"])
+            and phase_distance([slow["phase"]], [slow["lm_phase"]]) <= together)
+
+
+def short_swing_cost(numbers: dict, tcs: float = 0.08) -> bool:
+    """Whether the shorter swing costs the level floor's tripod coordination strength: its median lower than the
+    0.2-s swing's by at least ``tcs``."""
+    a, b = numbers["level"]["tcs"], numbers["level short"]["tcs"]
+    return a is not None and b is not None and b <= a - tcs
+
+
+def five_leg_glue(numbers: dict, slower_mi: float = SLOWER_MI, swing_s: float = LOST_SWING_S) -> dict:
+    """:func:`five_leg_numbers` as the prose names them: ``ol_*`` at the operating MI, ``os_*`` at the slower
+    one, ``sw_*`` with the shorter swing, ``lv_*`` and ``swl_*`` the level floor with the 0.2-s and the shorter
+    swing, and ``os_mi``, ``sw_s``."""
+    def fmt(v):
+        return ("-" if v is None else f"{v:.2f}", None)
+
+    out = {"os_mi": (slower_mi, "g"), "sw_s": (swing_s, "g")}
+    for key, name in (("ol", "here"), ("os", "slower"), ("sw", "short")):
+        n = numbers[name]
+        out.update({f"{key}_moved": (n["moved"], ".2f"), f"{key}_rm": fmt(n["phase"]), f"{key}_lm": fmt(n["lm_phase"]),
+                    f"{key}_stance": (n["stance"], ".3f"), f"{key}_relocked": (n["relocked"], ".2f"),
+                    f"{key}_cycles": ("-" if n["cycles"] is None else f"{n['cycles']:.1f}", None)})
+    for key, name in (("lv", "level"), ("swl", "level short")):
+        n = numbers[name]
+        out.update({f"{key}_tripod": (n["tripod"], ".2f"), f"{key}_tcs": fmt(n["tcs"]), f"{key}_duty": fmt(n["duty"])})
+    return out
+
+
 def targets_glue(goals, ground: dict, lost: dict) -> dict:
     """The target table's counts (``met``, ``n_goals``), :func:`ground_numbers` (``fr_locked``, ``fr_keeps``,
     ``fr_fore_only``, ``fr_both``, ``fr_off``) and :func:`lost_leg_numbers` (``ml_*``: middle legs off; ``ms_*``: not
-    skipped; ``ol_*``: one leg off) as the prose names them."""
+    skipped) as the prose names them (one leg off: :func:`five_leg_glue`)."""
     g = ground
     out = {"met": (int(goals["met"].sum()), "d"), "n_goals": (len(goals), "d"),
            "fr_locked": (g["locked"], ".2f"), "fr_keeps": (g["keeps"], ".2f"), "fr_fore_only": (g["fore_only"], ".2f"),
            "fr_both": (g["both_fore"], ".2f"), "fr_off": ("-" if g["fore_off"] is None else f"{g['fore_off']:.2f}", None)}
-    for key, name in (("ml", "middle legs off"), ("ms", NOT_SKIPPED), ("ol", "one leg off")):
+    for key, name in (("ml", "middle legs off"), ("ms", NOT_SKIPPED)):
         n = lost[name]
         out.update({f"{key}_relocked": (n["relocked"], ".2f"), f"{key}_trot": (n["trot"], ".2f"),
                     f"{key}_cycles": ("-" if n["cycles"] is None else f"{n['cycles']:.1f}", None)})

@@ -77,14 +77,38 @@ NOT_SKIPPED: str = "middle legs off, not skipped"
 """The key of :func:`robust_cells`' control for a lost leg: both middle legs off, the rules still seeing them."""
 
 
-def robust_cells(mi: float, seconds: float) -> dict[str, Cell]:
+SLOWER_MI: float = 0.08
+"""The sweep's MI below the operating one, where :func:`robust_cells` folds RF up as well: why a lost fore leg
+does not relock at MI 0.1 (chapter 12, :func:`~medaextra.experiments.coordination_report.five_leg_numbers`)."""
+LOST_SWING_S: float = 0.17
+"""A swing (s) that raises the networks' stance share at MI 0.1 from 0.575 to 0.625, that of MI 0.08 (the book's
+choice from trial runs of RF folded up, 12 seeds: 0.15 s relocked 6, 0.17 s 11, the 0.2-s swing none)."""
+
+
+def lost_leg_keys(slower_mi: float = SLOWER_MI, swing_s: float = LOST_SWING_S) -> dict[str, str]:
+    """The keys of :func:`robust_cells`' cells on why a lost fore leg does not relock: ``slower``, RF folded up at
+    MI ``slower_mi``; ``short``, at the operating MI with a ``swing_s`` swing; ``level``, that swing on the
+    level floor with every leg."""
+    return {"slower": f"one leg off, MI {slower_mi:g}", "short": f"one leg off, {swing_s:g}-s swing",
+            "level": f"level floor, {swing_s:g}-s swing"}
+
+
+def robust_cells(mi: float, seconds: float, slower_mi: float | None = SLOWER_MI,
+                 swing_s: float = LOST_SWING_S) -> dict[str, Cell]:
     """The preset ``scheduled`` perturbed at MI ``mi`` on walks of ``seconds`` (the cells of
     :func:`~medaextra.experiments.coordination.winner_cells`, perturbed halfway); :data:`NOT_SKIPPED`, its
     middle legs off with Cruse's rules never skipping a lost leg
-    (``CoordinationParams.absent_after_cycles = 0``); and its ``"uncoupled control"`` (:func:`scheduled_control`)."""
+    (``CoordinationParams.absent_after_cycles = 0``); RF folded up as in ``"one leg off"`` at MI ``slower_mi``
+    and, at MI ``mi``, with a ``swing_s`` swing, and that swing on the level floor (keys :func:`lost_leg_keys`;
+    none of the three if ``slower_mi`` is None); and its ``"uncoupled control"`` (:func:`scheduled_control`)."""
     cells = {k: replace(c, mi=mi, seconds=seconds) for k, c in winner_cells(seconds / 2, preset="scheduled").items()}
     seen = replace(cells["middle legs off"], overrides=(("coordination.absent_after_cycles", 0.0),))
-    return {**cells, NOT_SKIPPED: seen, "uncoupled control": scheduled_control(mi, seconds)}
+    lost = {}
+    if slower_mi is not None:
+        keys, one, swing = lost_leg_keys(slower_mi, swing_s), cells["one leg off"], (("swing_s", swing_s),)
+        lost = {keys["slower"]: replace(one, mi=slower_mi), keys["short"]: replace(one, overrides=one.overrides + swing),
+                keys["level"]: replace(one, overrides=one.overrides + swing, perturbation=())}
+    return {**cells, NOT_SKIPPED: seen, **lost, "uncoupled control": scheduled_control(mi, seconds)}
 
 
 def cot_ratio(result, mi: float, seconds: float) -> float | None:
