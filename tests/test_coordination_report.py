@@ -232,6 +232,7 @@ def test_five_leg_numbers_read_the_leg_behind_the_lost_one_and_the_claims_need_e
     assert n["slower"]["lm_phase"] == pytest.approx(0.4) and n["short"]["relocked"] == 1.0 and n["short"]["cycles"] == 4.0
     assert n["slower"]["relocked"] == pytest.approx(2 / 3) and n["slower"]["cycles"] == 3.0
     assert n["here"]["stance"] == pytest.approx(0.575) and n["slower"]["stance"] == n["short"]["stance"] == pytest.approx(0.625)
+    assert (n["slower"]["mi"], n["slower"]["swing_s"], n["short"]["mi"], n["short"]["swing_s"]) == (0.08, 0.2, 0.1, 0.17)
     assert n["level"] == {"tripod": 1.0, "tcs": 0.7, "duty": pytest.approx(0.58)}
     assert n["level short"] == {"tripod": 0.75, "tcs": 0.5, "duty": pytest.approx(0.62)}
     assert not R.five_legs_need_stance(n)  # RM moved in 1/3 with the short swing, over a quarter

@@ -233,13 +233,14 @@ MOVED_CYCLES: float = 0.25
 to count it as moved: a quarter cycle, half-way to the other tripod."""
 
 
-def five_leg_numbers(perturbed: dict, level, leg: str = "RM") -> dict:
+def five_leg_numbers(perturbed: dict, level, leg: str = "RM", slower_mi: float = SLOWER_MI,
+                     swing_s: float = LOST_SWING_S) -> dict:
     """Why a lost fore leg does not relock at the operating MI, from :func:`~medaextra.experiments.stiffness.
     robust_cells` run (``perturbed``) and the level floor's cell at that MI (``level``).
 
-    Per cell that folds RF up (``"here"``: ``"one leg off"``; ``"slower"`` and ``"short"``: at the slower MI and
-    with the shorter swing, :func:`~medaextra.experiments.stiffness.lost_leg_keys`), of ``leg`` (the leg behind the
-    lost one): ``moved``, the share of seeds whose mean lift-off phase over the last window lies at least
+    Per cell that folds RF up (``"here"``: ``"one leg off"``; ``"slower"`` and ``"short"``: at MI ``slower_mi`` and
+    with a ``swing_s`` swing, :func:`~medaextra.experiments.stiffness.lost_leg_keys`), its ``mi`` and ``swing_s``
+    (s), and of ``leg`` (the leg behind the lost one): ``moved``, the share of seeds whose mean lift-off phase over the last window lies at least
     :data:`MOVED_CYCLES` from its phase before the loss (a seed without either counts as not moved); ``phase``
     and ``lm_phase``, the circular mean over seeds of ``leg``'s and LM's last phases (relative to LH, None
     without any); ``stance``, the stance share the networks command (mean over the legs,
@@ -248,7 +249,7 @@ def five_leg_numbers(perturbed: dict, level, leg: str = "RM") -> dict:
     of seeds locked in the tripod class; ``tcs``, the median tripod coordination strength; ``duty``, the mean
     measured stance share."""
     i, lm = LEGS.index(leg), LEGS.index("LM")
-    keys = lost_leg_keys()
+    keys = lost_leg_keys(slower_mi, swing_s)
     out = {}
     for key, name in (("here", "one leg off"), ("slower", keys["slower"]), ("short", keys["short"])):
         recs = [s.measured.recovery or {} for s in perturbed[name].seeds]
@@ -256,10 +257,11 @@ def five_leg_numbers(perturbed: dict, level, leg: str = "RM") -> dict:
         moved = [a[i] is not None and b[i] is not None and phase_distance([a[i]], [b[i]]) >= MOVED_CYCLES
                  for a, b in zip(pre, last)]
         means = [[b[j] for b in last if b[j] is not None] for j in (i, lm)]
+        params = perturbed[name].params.controller_params()
         out[key] = {**lost_leg_numbers(perturbed, (name,))[name], "moved": float(np.mean(moved)),
                     "phase": float(circular_mean(means[0])) if means[0] else None,
                     "lm_phase": float(circular_mean(means[1])) if means[1] else None,
-                    "stance": float(network_for(perturbed[name].params.controller_params()).duty_factor.mean())}
+                    "stance": float(network_for(params).duty_factor.mean()), "mi": params.mi, "swing_s": params.swing_s}
     for key, result in (("level", level), ("level short", perturbed[keys["level"]])):
         out[key] = {"tripod": class_fraction(result, "tripod"), "tcs": median_tcs(result), "duty": mean_duty(result)}
     return out
@@ -289,14 +291,14 @@ def short_swing_cost(numbers: dict, tcs: float = 0.08) -> bool:
     return a is not None and b is not None and b <= a - tcs
 
 
-def five_leg_glue(numbers: dict, slower_mi: float = SLOWER_MI, swing_s: float = LOST_SWING_S) -> dict:
+def five_leg_glue(numbers: dict) -> dict:
     """:func:`five_leg_numbers` as the prose names them: ``ol_*`` at the operating MI, ``os_*`` at the slower
     one, ``sw_*`` with the shorter swing, ``lv_*`` and ``swl_*`` the level floor with the 0.2-s and the shorter
-    swing, and ``os_mi``, ``sw_s``."""
+    swing, and ``os_mi``, ``sw_s`` (the slower MI, the shorter swing in s)."""
     def fmt(v):
         return ("-" if v is None else f"{v:.2f}", None)
 
-    out = {"os_mi": (slower_mi, "g"), "sw_s": (swing_s, "g")}
+    out = {"os_mi": (numbers["slower"]["mi"], "g"), "sw_s": (numbers["short"]["swing_s"], "g")}
     for key, name in (("ol", "here"), ("os", "slower"), ("sw", "short")):
         n = numbers[name]
         out.update({f"{key}_moved": (n["moved"], ".2f"), f"{key}_rm": fmt(n["phase"]), f"{key}_lm": fmt(n["lm_phase"]),
