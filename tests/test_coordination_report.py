@@ -192,7 +192,6 @@ def test_the_neighbour_input_glue_and_the_fore_legs_check():
     assert not R.fore_input_low(inputs.iloc[::-1])  # the normalised weighting first: every leg gets 1
 
 
-
 def _one_leg_cell(cell, pre_final, relocked):
     """A run of ``cell`` that folds RF up: per seed RM's phase before the loss and over the last window
     (``pre_final`` pairs, LM's last phase 0.4) and cycles to relock (None: never)."""

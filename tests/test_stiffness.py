@@ -215,7 +215,6 @@ def test_partner_numbers_read_the_rates_with_and_without_the_target_and_where_it
     assert len(K.heading_rates(fell)) == 4  # a seed that fell has no rate and is left out
 
 
-
 def test_the_robust_cells_fold_rf_up_at_the_slower_mi_and_with_the_shorter_swing_and_walk_that_swing_level():
     cells, keys = K.robust_cells(0.1, 20.0), K.lost_leg_keys()
     assert keys == {"slower": "one leg off, MI 0.08", "short": "one leg off, 0.17-s swing", "level": "level floor, 0.17-s swing"}
