@@ -32,6 +32,11 @@ def _text(values, fmt: str = ".2f", sep: str = ", ") -> str:
     return sep.join(format(v, fmt) for v in values)
 
 
+def _maybe(value, fmt: str = ".2f") -> tuple:
+    """A glue entry for a value that may be missing: its text in ``fmt``, or "-" for None."""
+    return ("-" if value is None else format(value, fmt), None)
+
+
 def hold_numbers(holds) -> dict:
     """From :func:`~medaextra.experiments.coordination.hold_table` ``holds``: ``holding``, the smallest drive at
     which some leg's unit holds, and ``cycling``, the largest at which every leg's keeps cycling."""
@@ -295,18 +300,15 @@ def five_leg_glue(numbers: dict) -> dict:
     """:func:`five_leg_numbers` as the prose names them: ``ol_*`` at the operating MI, ``os_*`` at the slower
     one, ``sw_*`` with the shorter swing, ``lv_*`` and ``swl_*`` the level floor with the 0.2-s and the shorter
     swing, and ``os_mi``, ``sw_s`` (the slower MI, the shorter swing in s)."""
-    def fmt(v):
-        return ("-" if v is None else f"{v:.2f}", None)
-
     out = {"os_mi": (numbers["slower"]["mi"], "g"), "sw_s": (numbers["short"]["swing_s"], "g")}
     for key, name in (("ol", "here"), ("os", "slower"), ("sw", "short")):
         n = numbers[name]
-        out.update({f"{key}_moved": (n["moved"], ".2f"), f"{key}_rm": fmt(n["phase"]), f"{key}_lm": fmt(n["lm_phase"]),
+        out.update({f"{key}_moved": (n["moved"], ".2f"), f"{key}_rm": _maybe(n["phase"]), f"{key}_lm": _maybe(n["lm_phase"]),
                     f"{key}_stance": (n["stance"], ".3f"), f"{key}_relocked": (n["relocked"], ".2f"),
-                    f"{key}_cycles": ("-" if n["cycles"] is None else f"{n['cycles']:.1f}", None)})
+                    f"{key}_cycles": _maybe(n["cycles"], ".1f")})
     for key, name in (("lv", "level"), ("swl", "level short")):
         n = numbers[name]
-        out.update({f"{key}_tripod": (n["tripod"], ".2f"), f"{key}_tcs": fmt(n["tcs"]), f"{key}_duty": fmt(n["duty"])})
+        out.update({f"{key}_tripod": (n["tripod"], ".2f"), f"{key}_tcs": _maybe(n["tcs"]), f"{key}_duty": _maybe(n["duty"])})
     return out
 
 
@@ -317,9 +319,9 @@ def targets_glue(goals, ground: dict, lost: dict) -> dict:
     g = ground
     out = {"met": (int(goals["met"].sum()), "d"), "n_goals": (len(goals), "d"),
            "fr_locked": (g["locked"], ".2f"), "fr_keeps": (g["keeps"], ".2f"), "fr_fore_only": (g["fore_only"], ".2f"),
-           "fr_both": (g["both_fore"], ".2f"), "fr_off": ("-" if g["fore_off"] is None else f"{g['fore_off']:.2f}", None)}
+           "fr_both": (g["both_fore"], ".2f"), "fr_off": _maybe(g["fore_off"])}
     for key, name in (("ml", "middle legs off"), ("ms", NOT_SKIPPED)):
         n = lost[name]
         out.update({f"{key}_relocked": (n["relocked"], ".2f"), f"{key}_trot": (n["trot"], ".2f"),
-                    f"{key}_cycles": ("-" if n["cycles"] is None else f"{n['cycles']:.1f}", None)})
+                    f"{key}_cycles": _maybe(n["cycles"], ".1f")})
     return out

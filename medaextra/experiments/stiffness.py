@@ -105,9 +105,10 @@ def robust_cells(mi: float, seconds: float, slower_mi: float | None = SLOWER_MI,
     seen = replace(cells["middle legs off"], overrides=(("coordination.absent_after_cycles", 0.0),))
     lost = {}
     if slower_mi is not None:
-        keys, one, swing = lost_leg_keys(slower_mi, swing_s), cells["one leg off"], (("swing_s", swing_s),)
-        lost = {keys["slower"]: replace(one, mi=slower_mi), keys["short"]: replace(one, overrides=one.overrides + swing),
-                keys["level"]: replace(one, overrides=one.overrides + swing, perturbation=())}
+        keys, one = lost_leg_keys(slower_mi, swing_s), cells["one leg off"]
+        short = replace(one, overrides=one.overrides + (("swing_s", swing_s),))
+        lost = {keys["slower"]: replace(one, mi=slower_mi), keys["short"]: short,
+                keys["level"]: replace(short, perturbation=())}
     return {**cells, NOT_SKIPPED: seen, **lost, "uncoupled control": scheduled_control(mi, seconds)}
 
 
